@@ -1,0 +1,395 @@
+//! The conventions every program of the toolchain follows, in one place so
+//! that no binary re-invents them:
+//!
+//! * diagnostics on stderr as `prog: file:line:col: message`;
+//! * exit status 0 on success, 1 for bad input, 2 for bad usage (clap's own
+//!   usage errors already exit 2);
+//! * `-o FILE` written to a temporary in the same directory and renamed on
+//!   success, so a failed run never leaves half a file nor clobbers a good one;
+//! * a broken pipe (`tool big.mog | head`) ends the program quietly with 0;
+//! * the provenance line `# <command line>` that starts every MOG or Radiance
+//!   output, so a file says how it was made.
+//!
+//! Only binaries use this crate: libraries return typed errors and never
+//! print or exit.
+
+use std::ffi::OsString;
+use std::fmt;
+use std::fs::File;
+use std::io::{self, BufRead, BufReader, BufWriter, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+/// Exit status for a run that read bad input (or failed on I/O).
+pub const EXIT_BAD_INPUT: u8 = 1;
+/// Exit status for bad usage: wrong options or arguments.
+pub const EXIT_USAGE: u8 = 2;
+
+/// How a program failed. The message is printed after `prog: `.
+#[derive(Debug)]
+pub enum Failure {
+    /// The input was wrong: exit 1. The message carries `file:line:col: ` itself.
+    Input(String),
+    /// The command line was wrong: exit 2.
+    Usage(String),
+    /// The output went away (reader of a pipe closed): exit 0, print nothing.
+    BrokenPipe,
+}
+
+impl fmt::Display for Failure {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Failure::Input(m) | Failure::Usage(m) => f.write_str(m),
+            Failure::BrokenPipe => f.write_str("broken pipe"),
+        }
+    }
+}
+
+impl From<io::Error> for Failure {
+    fn from(e: io::Error) -> Self {
+        if e.kind() == io::ErrorKind::BrokenPipe {
+            Failure::BrokenPipe
+        } else {
+            Failure::Input(e.to_string())
+        }
+    }
+}
+
+impl From<anyhow::Error> for Failure {
+    fn from(e: anyhow::Error) -> Self {
+        // Walk the chain as ripgrep does: a broken pipe anywhere is a quiet end.
+        for cause in e.chain() {
+            if let Some(io) = cause.downcast_ref::<io::Error>() {
+                if io.kind() == io::ErrorKind::BrokenPipe {
+                    return Failure::BrokenPipe;
+                }
+            }
+        }
+        Failure::Input(format!("{e:#}"))
+    }
+}
+
+/// Shorthand for a bad-input failure.
+pub fn input_error(msg: impl Into<String>) -> Failure {
+    Failure::Input(msg.into())
+}
+
+/// Shorthand for a bad-usage failure.
+pub fn usage_error(msg: impl Into<String>) -> Failure {
+    Failure::Usage(msg.into())
+}
+
+/// Runs a program body and turns its result into the process exit status,
+/// printing the diagnostic as `prog: message`.
+///
+/// ```no_run
+/// fn main() -> std::process::ExitCode {
+///     cliutil::run("mytool", || { Ok(()) })
+/// }
+/// ```
+pub fn run(prog: &str, body: impl FnOnce() -> Result<(), Failure>) -> ExitCode {
+    match body() {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::BrokenPipe) => ExitCode::SUCCESS,
+        Err(Failure::Input(m)) => {
+            let _ = writeln!(io::stderr(), "{prog}: {m}");
+            ExitCode::from(EXIT_BAD_INPUT)
+        }
+        Err(Failure::Usage(m)) => {
+            let _ = writeln!(io::stderr(), "{prog}: {m}");
+            ExitCode::from(EXIT_USAGE)
+        }
+    }
+}
+
+/// The display name of an input path: `-` (or none) is standard input.
+pub fn input_name(path: Option<&Path>) -> String {
+    match path {
+        None => "<stdin>".to_string(),
+        Some(p) if p.as_os_str() == "-" => "<stdin>".to_string(),
+        Some(p) => p.display().to_string(),
+    }
+}
+
+/// Opens FILE, or standard input for `-` or no file. Returns the name to use
+/// in diagnostics with the reader.
+pub fn open_input(path: Option<&Path>) -> Result<(String, Box<dyn BufRead>), Failure> {
+    let name = input_name(path);
+    match path {
+        Some(p) if p.as_os_str() != "-" => {
+            let f = File::open(p).map_err(|e| Failure::Input(format!("{name}: cannot open: {e}")))?;
+            Ok((name, Box::new(BufReader::with_capacity(1 << 16, f))))
+        }
+        _ => Ok((name, Box::new(BufReader::with_capacity(1 << 16, io::stdin())))),
+    }
+}
+
+/// Standard output, or `-o FILE` written atomically.
+///
+/// Writes go to a temporary file beside the target; [`Output::finish`]
+/// flushes and renames it into place. Dropping an unfinished `Output`
+/// removes the temporary, so a failed run leaves the old file untouched.
+pub struct Output {
+    inner: OutputInner,
+}
+
+enum OutputInner {
+    Stdout(BufWriter<io::Stdout>),
+    File {
+        writer: BufWriter<tempfile::NamedTempFile>,
+        target: PathBuf,
+    },
+}
+
+impl Output {
+    /// Standard output for `None` or `-`, else a temporary beside `path`.
+    pub fn create(path: Option<&Path>) -> Result<Output, Failure> {
+        match path {
+            Some(p) if p.as_os_str() != "-" => {
+                let dir = match p.parent() {
+                    Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+                    _ => PathBuf::from("."),
+                };
+                let tmp = tempfile::Builder::new()
+                    .prefix(".tmp-")
+                    .tempfile_in(&dir)
+                    .map_err(|e| {
+                        Failure::Input(format!("{}: cannot create output: {e}", p.display()))
+                    })?;
+                Ok(Output {
+                    inner: OutputInner::File {
+                        writer: BufWriter::with_capacity(1 << 16, tmp),
+                        target: p.to_path_buf(),
+                    },
+                })
+            }
+            _ => Ok(Output {
+                inner: OutputInner::Stdout(BufWriter::with_capacity(1 << 16, io::stdout())),
+            }),
+        }
+    }
+
+    /// Flushes and, for a file, renames the temporary onto the target.
+    pub fn finish(self) -> Result<(), Failure> {
+        match self.inner {
+            OutputInner::Stdout(mut w) => {
+                w.flush()?;
+                Ok(())
+            }
+            OutputInner::File { writer, target } => {
+                let tmp = writer
+                    .into_inner()
+                    .map_err(|e| Failure::from(e.into_error()))?;
+                tmp.as_file().sync_all().ok();
+                tmp.persist(&target).map_err(|e| {
+                    Failure::Input(format!("{}: cannot write output: {}", target.display(), e.error))
+                })?;
+                Ok(())
+            }
+        }
+    }
+}
+
+impl Write for Output {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match &mut self.inner {
+            OutputInner::Stdout(w) => w.write(buf),
+            OutputInner::File { writer, .. } => writer.write(buf),
+        }
+    }
+    fn write_all(&mut self, buf: &[u8]) -> io::Result<()> {
+        match &mut self.inner {
+            OutputInner::Stdout(w) => w.write_all(buf),
+            OutputInner::File { writer, .. } => writer.write_all(buf),
+        }
+    }
+    fn flush(&mut self) -> io::Result<()> {
+        match &mut self.inner {
+            OutputInner::Stdout(w) => w.flush(),
+            OutputInner::File { writer, .. } => writer.flush(),
+        }
+    }
+}
+
+/// The command line as a shell would accept it back, without the leading
+/// `# `: the program's base name followed by its arguments, quoted where
+/// needed. Deterministic: it is exactly what the user typed.
+pub fn command_line_from<I: IntoIterator<Item = OsString>>(prog: &str, args: I) -> String {
+    let mut s = String::from(prog);
+    for a in args {
+        s.push(' ');
+        s.push_str(&shell_quote(&a.to_string_lossy()));
+    }
+    s
+}
+
+/// `command_line_from` for this process's own arguments.
+pub fn command_line(prog: &str) -> String {
+    command_line_from(prog, std::env::args_os().skip(1))
+}
+
+/// The provenance line every MOG or Radiance output carries: `# prog args...`.
+pub fn provenance_line(prog: &str) -> String {
+    format!("# {}", command_line(prog))
+}
+
+/// Quotes one argument for a POSIX shell when it needs it.
+pub fn shell_quote(a: &str) -> String {
+    let safe = !a.is_empty()
+        && a.chars().all(|c| {
+            c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.' | '/' | '+' | ',' | ':' | '=' | '@' | '%')
+        });
+    if safe {
+        a.to_string()
+    } else {
+        format!("'{}'", a.replace('\'', r"'\''"))
+    }
+}
+
+/// Counts warnings and collapses repeats: the first few of each kind are
+/// printed, the rest summed up as `... and N more like this` at the end.
+/// With `strict`, the first warning becomes an error instead.
+pub struct Warnings {
+    prog: String,
+    strict: bool,
+    shown_per_kind: usize,
+    kinds: Vec<(String, usize)>,
+}
+
+impl Warnings {
+    /// A counter for `prog`; `strict` turns warnings into errors.
+    pub fn new(prog: &str, strict: bool) -> Warnings {
+        Warnings { prog: prog.to_string(), strict, shown_per_kind: 3, kinds: Vec::new() }
+    }
+
+    /// Reports a warning of a kind (a short stable key such as `zero-area`).
+    /// Returns an error under `--strict`.
+    pub fn warn(&mut self, kind: &str, message: &str) -> Result<(), Failure> {
+        if self.strict {
+            return Err(Failure::Input(format!("{message} (--strict)")));
+        }
+        let idx = match self.kinds.iter().position(|(k, _)| k == kind) {
+            Some(i) => i,
+            None => {
+                self.kinds.push((kind.to_string(), 0));
+                self.kinds.len() - 1
+            }
+        };
+        self.kinds[idx].1 += 1;
+        if self.kinds[idx].1 <= self.shown_per_kind {
+            let _ = writeln!(io::stderr(), "{}: warning: {message}", self.prog);
+        }
+        Ok(())
+    }
+
+    /// Total number of warnings reported.
+    pub fn total(&self) -> usize {
+        self.kinds.iter().map(|(_, n)| n).sum()
+    }
+
+    /// Prints the collapsed repeats; call once at the end of a run.
+    pub fn summarize(&self) {
+        for (kind, n) in &self.kinds {
+            if *n > self.shown_per_kind {
+                let _ = writeln!(
+                    io::stderr(),
+                    "{}: warning: ... and {} more like this ({kind})",
+                    self.prog,
+                    n - self.shown_per_kind
+                );
+            }
+        }
+    }
+}
+
+/// Parses the command line into `A`, as every program does.
+///
+/// clap prints `--help`/`--version` and exits 0, and exits 2 on a usage
+/// error. One hidden extra: `PROG --generate-man` prints the program's man
+/// page (roff) and exits 0; `scripts/gen-man` uses it to keep `docs/man/`
+/// fresh, so the pages always match the clap definitions.
+pub fn parse_args<A: clap::Parser>() -> A {
+    let mut args = std::env::args_os();
+    let _ = args.next();
+    if let (Some(a), None) = (args.next(), args.next()) {
+        if a == "--generate-man" {
+            let cmd = A::command();
+            match man_page(cmd) {
+                Ok(page) => {
+                    let _ = io::stdout().write_all(&page);
+                    std::process::exit(0);
+                }
+                Err(e) => {
+                    let _ = writeln!(io::stderr(), "cannot render man page: {e}");
+                    std::process::exit(1);
+                }
+            }
+        }
+    }
+    A::parse()
+}
+
+/// Renders a man page (roff) for a clap command; used by the man-page
+/// generator and the freshness check in CI.
+pub fn man_page(cmd: clap::Command) -> Result<Vec<u8>, io::Error> {
+    let mut out = Vec::new();
+    clap_mangen::Man::new(cmd).render(&mut out)?;
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quoting_round_trips_through_a_shell() {
+        assert_eq!(shell_quote("tree.asc"), "tree.asc");
+        assert_eq!(shell_quote("-0.5"), "-0.5");
+        assert_eq!(shell_quote("sin((1-t)*PI/2)*5"), "'sin((1-t)*PI/2)*5'");
+        assert_eq!(shell_quote("it's"), r"'it'\''s'");
+        assert_eq!(shell_quote(""), "''");
+    }
+
+    #[test]
+    fn command_line_names_program_and_args() {
+        let args = ["-o", "out file.mog", "in.mog"].map(OsString::from);
+        assert_eq!(command_line_from("mogtri", args), "mogtri -o 'out file.mog' in.mog");
+    }
+
+    #[test]
+    fn atomic_output_never_clobbers_on_failure() {
+        let dir = tempfile::tempdir().unwrap();
+        let target = dir.path().join("good.mog");
+        std::fs::write(&target, "old\n").unwrap();
+        {
+            let mut o = Output::create(Some(&target)).unwrap();
+            o.write_all(b"half").unwrap();
+            // dropped without finish: a failed run
+        }
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "old\n");
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "temporary left behind");
+        let mut o = Output::create(Some(&target)).unwrap();
+        o.write_all(b"new\n").unwrap();
+        o.finish().unwrap();
+        assert_eq!(std::fs::read_to_string(&target).unwrap(), "new\n");
+    }
+
+    #[test]
+    fn broken_pipe_anywhere_in_chain_is_quiet() {
+        let e = anyhow::Error::new(io::Error::from(io::ErrorKind::BrokenPipe)).context("writing");
+        assert!(matches!(Failure::from(e), Failure::BrokenPipe));
+        let e = anyhow::anyhow!("x.mog:1:1: expected 'mog 1'");
+        assert!(matches!(Failure::from(e), Failure::Input(_)));
+    }
+
+    #[test]
+    fn warnings_collapse_and_strict_fails() {
+        let mut w = Warnings::new("t", false);
+        for _ in 0..10 {
+            w.warn("zero-area", "zero-area polygon").unwrap();
+        }
+        assert_eq!(w.total(), 10);
+        let mut s = Warnings::new("t", true);
+        assert!(s.warn("k", "m").is_err());
+    }
+}

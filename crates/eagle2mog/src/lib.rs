@@ -1,0 +1,1 @@
+//! eagle2mog (under construction in this session)

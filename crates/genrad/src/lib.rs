@@ -1,0 +1,1 @@
+//! genrad (under construction in this session)

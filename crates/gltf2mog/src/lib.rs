@@ -1,0 +1,1 @@
+//! gltf2mog (under construction in this session)

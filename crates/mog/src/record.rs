@@ -1,0 +1,348 @@
+//! The records of a MOG stream, as typed values. The text syntax is in
+//! `docs/formats/mog.md`; these types are its one source of truth in code.
+
+use glam::DVec3;
+use std::fmt;
+use std::sync::Arc;
+
+/// Where a record came from: `file:line:col`, 1-based. Later stages keep it so
+/// that an error found in `mog2rad` can still point at the input line.
+#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct Loc {
+    pub file: Arc<str>,
+    pub line: u32,
+    pub col: u32,
+}
+
+impl Loc {
+    pub fn new(file: impl Into<Arc<str>>, line: u32, col: u32) -> Loc {
+        Loc { file: file.into(), line, col }
+    }
+    /// A location for records made in code rather than read from a file.
+    pub fn generated() -> Loc {
+        Loc::new("<generated>", 0, 0)
+    }
+}
+
+impl fmt::Display for Loc {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}:{}:{}", self.file, self.line, self.col)
+    }
+}
+
+/// Length unit of a stream's coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub enum Units {
+    #[default]
+    Metre,
+    Millimetre,
+    Centimetre,
+    Foot,
+    Inch,
+}
+
+impl Units {
+    /// Metres per unit (exact by definition of each unit).
+    pub fn metres(self) -> f64 {
+        match self {
+            Units::Metre => 1.0,
+            Units::Millimetre => 0.001,
+            Units::Centimetre => 0.01,
+            Units::Foot => 0.3048,
+            Units::Inch => 0.0254,
+        }
+    }
+    /// The token used in the format.
+    pub fn token(self) -> &'static str {
+        match self {
+            Units::Metre => "m",
+            Units::Millimetre => "mm",
+            Units::Centimetre => "cm",
+            Units::Foot => "ft",
+            Units::Inch => "in",
+        }
+    }
+    pub fn from_token(s: &str) -> Option<Units> {
+        Some(match s {
+            "m" => Units::Metre,
+            "mm" => Units::Millimetre,
+            "cm" => Units::Centimetre,
+            "ft" => Units::Foot,
+            "in" => Units::Inch,
+            _ => return None,
+        })
+    }
+}
+
+/// The up axis of a stream.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub enum UpAxis {
+    #[default]
+    Z,
+    Y,
+}
+
+impl UpAxis {
+    pub fn token(self) -> &'static str {
+        match self {
+            UpAxis::Z => "z",
+            UpAxis::Y => "y",
+        }
+    }
+    pub fn from_token(s: &str) -> Option<UpAxis> {
+        match s {
+            "z" | "Z" => Some(UpAxis::Z),
+            "y" | "Y" => Some(UpAxis::Y),
+            _ => None,
+        }
+    }
+}
+
+/// Recorded properties of a source material (`matinfo`). Not a Radiance
+/// definition: what the CAD file said, kept so a later stage can use it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct MatInfo {
+    pub code: String,
+    pub colour: Option<[f64; 3]>,
+    pub edge_colour: Option<[f64; 3]>,
+    pub metallic: Option<f64>,
+    pub roughness: Option<f64>,
+    pub specular: Option<f64>,
+    pub transmission: Option<f64>,
+    /// The material's name in the source file, when it differs from `code`.
+    pub source: Option<String>,
+}
+
+/// A planar face: an outer loop and any number of hole loops (EAGLE's
+/// "punched" faces). The front is where the outer loop runs anticlockwise.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Polygon {
+    pub outer: Vec<DVec3>,
+    pub holes: Vec<Vec<DVec3>>,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sphere {
+    pub centre: DVec3,
+    pub radius: f64,
+}
+
+/// A straight pipe.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cylinder {
+    pub p0: DVec3,
+    pub p1: DVec3,
+    pub radius: f64,
+    pub capped: bool,
+}
+
+/// A cone frustum; one radius may be zero (a cone apex).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reducer {
+    pub p0: DVec3,
+    pub r0: f64,
+    pub p1: DVec3,
+    pub r1: f64,
+    pub capped: bool,
+}
+
+/// A torus section: EAGLE's curved pipe.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Torus {
+    /// Centre of the bend.
+    pub centre: DVec3,
+    /// Axis of the bend; the sweep runs anticlockwise about it.
+    pub axis: DVec3,
+    /// From the centre towards the start of the pipe's centre line.
+    pub start: DVec3,
+    /// Bend radius: centre to the pipe's centre line.
+    pub bend_radius: f64,
+    /// Radius of the pipe itself.
+    pub pipe_radius: f64,
+    /// Sweep angle in degrees, 0 < sweep <= 360.
+    pub sweep_deg: f64,
+    pub capped: bool,
+}
+
+/// A disc (inner radius 0) or ring facing `normal`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Disc {
+    pub centre: DVec3,
+    pub normal: DVec3,
+    pub radius: f64,
+    pub inner_radius: f64,
+}
+
+/// A vertex table; the `face` records after it index into it.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Vertices {
+    pub positions: Vec<DVec3>,
+    /// Present for every vertex or for none.
+    pub normals: Option<Vec<DVec3>>,
+    /// Present for every vertex or for none.
+    pub uvs: Option<Vec<[f64; 2]>>,
+}
+
+/// A face of the current vertex table: 0-based indices, anticlockwise front.
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
+pub struct Face {
+    pub indices: Vec<u32>,
+}
+
+/// A placed definition: p' = M p + t, rows of a 3x4 matrix.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Instance {
+    pub name: String,
+    /// Row-major 3x4: `[m00 m01 m02 m03, m10 .., m20 ..]`.
+    pub matrix: [f64; 12],
+}
+
+impl Instance {
+    /// The transform as a glam affine matrix.
+    pub fn to_dmat4(&self) -> glam::DMat4 {
+        let m = &self.matrix;
+        glam::DMat4::from_cols_array(&[
+            m[0], m[4], m[8], 0.0, m[1], m[5], m[9], 0.0, m[2], m[6], m[10], 0.0, m[3], m[7],
+            m[11], 1.0,
+        ])
+    }
+    /// Builds the record from a glam affine matrix (the last row is dropped).
+    pub fn from_dmat4(name: impl Into<String>, t: &glam::DMat4) -> Instance {
+        let c = t.to_cols_array();
+        Instance {
+            name: name.into(),
+            matrix: [c[0], c[4], c[8], c[12], c[1], c[5], c[9], c[13], c[2], c[6], c[10], c[14]],
+        }
+    }
+}
+
+/// One record of a MOG stream.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Record {
+    /// A `#` line, text after the `#` kept exactly (including a leading space).
+    Comment(String),
+    // Header directives.
+    Units(Units),
+    Up(UpAxis),
+    North(f64),
+    Origin(DVec3),
+    // Context.
+    Material(String),
+    Object(String),
+    MatInfo(MatInfo),
+    // Surfaces.
+    Polygon(Polygon),
+    Sphere(Sphere),
+    Cylinder(Cylinder),
+    Reducer(Reducer),
+    Torus(Torus),
+    Disc(Disc),
+    Vertices(Vertices),
+    Face(Face),
+    // Definitions and instances.
+    Define(String),
+    EndDef,
+    Instance(Instance),
+}
+
+/// The kind of a record, as `mogsplit` and `moginfo` name it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Kind {
+    Polygons,
+    Spheres,
+    Cylinders,
+    Reducers,
+    Tori,
+    Discs,
+    Meshes,
+    Instances,
+}
+
+impl Kind {
+    /// Plural name used in file names (`00001_polygons.mog`) and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kind::Polygons => "polygons",
+            Kind::Spheres => "spheres",
+            Kind::Cylinders => "cylinders",
+            Kind::Reducers => "reducers",
+            Kind::Tori => "tori",
+            Kind::Discs => "discs",
+            Kind::Meshes => "meshes",
+            Kind::Instances => "instances",
+        }
+    }
+    pub const ALL: [Kind; 8] = [
+        Kind::Polygons,
+        Kind::Spheres,
+        Kind::Cylinders,
+        Kind::Reducers,
+        Kind::Tori,
+        Kind::Discs,
+        Kind::Meshes,
+        Kind::Instances,
+    ];
+}
+
+impl Record {
+    /// The geometry kind of a surface or instance record; `None` for comments,
+    /// header and context records.
+    pub fn kind(&self) -> Option<Kind> {
+        Some(match self {
+            Record::Polygon(_) => Kind::Polygons,
+            Record::Sphere(_) => Kind::Spheres,
+            Record::Cylinder(_) => Kind::Cylinders,
+            Record::Reducer(_) => Kind::Reducers,
+            Record::Torus(_) => Kind::Tori,
+            Record::Disc(_) => Kind::Discs,
+            Record::Vertices(_) | Record::Face(_) => Kind::Meshes,
+            Record::Instance(_) => Kind::Instances,
+            _ => return None,
+        })
+    }
+    /// The keyword that starts the record in the text form.
+    pub fn keyword(&self) -> &'static str {
+        match self {
+            Record::Comment(_) => "#",
+            Record::Units(_) => "units",
+            Record::Up(_) => "up",
+            Record::North(_) => "north",
+            Record::Origin(_) => "origin",
+            Record::Material(_) => "material",
+            Record::Object(_) => "object",
+            Record::MatInfo(_) => "matinfo",
+            Record::Polygon(_) => "polygon",
+            Record::Sphere(_) => "sphere",
+            Record::Cylinder(_) => "cylinder",
+            Record::Reducer(_) => "reducer",
+            Record::Torus(_) => "torus",
+            Record::Disc(_) => "disc",
+            Record::Vertices(_) => "vertices",
+            Record::Face(_) => "face",
+            Record::Define(_) => "define",
+            Record::EndDef => "enddef",
+            Record::Instance(_) => "instance",
+        }
+    }
+    /// True for `units`, `up`, `north`, `origin`.
+    pub fn is_header(&self) -> bool {
+        matches!(self, Record::Units(_) | Record::Up(_) | Record::North(_) | Record::Origin(_))
+    }
+}
+
+/// A record with the place it was read from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Located {
+    pub loc: Loc,
+    pub record: Record,
+}
+
+/// The file-wide settings from the header directives.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Header {
+    pub units: Units,
+    pub up: UpAxis,
+    /// Degrees clockwise from +Y to true north, seen from +up.
+    pub north: f64,
+    pub origin: DVec3,
+}

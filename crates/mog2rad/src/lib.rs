@@ -1,0 +1,1 @@
+//! mog2rad (under construction in this session)

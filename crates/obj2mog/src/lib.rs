@@ -1,0 +1,1 @@
+//! obj2mog (under construction in this session)

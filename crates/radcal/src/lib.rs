@@ -1,0 +1,1 @@
+//! radcal (under construction in this session)

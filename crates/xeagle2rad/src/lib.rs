@@ -1,0 +1,1 @@
+//! xeagle2rad (under construction in this session)
