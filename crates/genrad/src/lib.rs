@@ -1,1 +1,610 @@
-//! genrad (under construction in this session)
+//! genrad: the local daylight model of "Seeing the light" (chapters 3 and
+//! 4), computing direct and diffuse horizontal irradiance for a site, date,
+//! time and Linke turbidity, and handing them to Radiance's sky generators.
+//!
+//! * [`model`]: the equations of chapter 3, one function each.
+//! * [`presets`]: Tables 3-1 and 3-2 as named turbidities.
+//! * [`sky`]: gensky's CIE skies and gendaylit's Perez sky, so that
+//!   `--emit` needs no Radiance install, with a hemisphere check.
+//! * [`spa`]: NREL's Solar Position Algorithm, the accurate alternative.
+//! * [`table`]: hour-by-hour monthly averages (section 7.2.2, appendix A),
+//!   measured CSVs and the validation statistics; [`plot`] draws them.
+//!
+//! A [`Request`] is what the command line says; [`evaluate`] runs the model
+//! and [`command_line`], [`json`] and [`emit`] format the answer. The
+//! library never prints or exits: the binary does that.
+
+pub mod model;
+pub mod plot;
+pub mod presets;
+pub mod sky;
+pub mod spa;
+pub mod table;
+
+use model::{Irradiance, Site, SunPosition};
+use sky::{CieInput, CieSky, Closure, PerezInput, PerezUnits};
+
+/// gensky's sky types, as its options name them.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SkyType {
+    /// `+s`: CIE clear sky with sun (the default).
+    Sunny,
+    /// `-s`: CIE clear sky without sun.
+    ClearNoSun,
+    /// `-c`: CIE overcast sky.
+    Overcast,
+    /// `-i`: CIE intermediate sky without sun.
+    Intermediate,
+    /// `+i`: CIE intermediate sky with sun.
+    IntermediateSun,
+    /// `-u`: uniform cloudy sky.
+    Uniform,
+}
+
+impl SkyType {
+    /// Whether the sun shines (Eq. 20-22) or not (Eq. 23).
+    pub fn sunshine(self) -> bool {
+        matches!(self, SkyType::Sunny | SkyType::IntermediateSun)
+    }
+
+    /// The option that selects this type in gensky (empty for the default).
+    fn gensky_flag(self) -> &'static str {
+        match self {
+            SkyType::Sunny => "",
+            SkyType::ClearNoSun => " -s",
+            SkyType::Overcast => " -c",
+            SkyType::Intermediate => " -i",
+            SkyType::IntermediateSun => " +i",
+            SkyType::Uniform => " -u",
+        }
+    }
+
+    /// The same for gendaylit, which has no intermediate or uniform sky.
+    fn gendaylit_flag(self) -> Result<&'static str, Error> {
+        match self {
+            SkyType::Sunny => Ok(""),
+            SkyType::ClearNoSun => Ok(" -s"),
+            SkyType::Overcast => Ok(" -c"),
+            other => Err(Error::Usage(format!(
+                "sky type '{}' has no gendaylit equivalent with '-O', expected +s, -s or -c",
+                other.gensky_flag().trim()
+            ))),
+        }
+    }
+}
+
+/// Which generator the sky goes to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Generator {
+    /// gensky's CIE skies (the default).
+    Gensky,
+    /// gendaylit's Perez sky in the given output units (`-O`).
+    Gendaylit(PerezUnits),
+}
+
+/// When the sun is, or where.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Timing {
+    /// A date and a clock hour (decimal), or solar time with `solar`.
+    Date {
+        month: u32,
+        day: u32,
+        hour: f64,
+        solar: bool,
+    },
+    /// gensky's `-ang alt az` (degrees); an optional (month, day) dates the
+    /// extraterrestrial irradiance, else the mean distance is used.
+    Angles {
+        altitude: f64,
+        azimuth: f64,
+        date: Option<(u32, u32)>,
+    },
+}
+
+/// The solar position algorithm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolarPosition {
+    /// The IES equations of chapter 3 (the default; reproduces the thesis).
+    Ies,
+    /// NREL's SPA (Reda and Andreas 2004).
+    Spa,
+}
+
+/// Everything one run of genrad is asked.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Request {
+    pub site: Site,
+    /// `-y year`: leap years, and the year of SPA (default [`DEFAULT_SPA_YEAR`]).
+    pub year: Option<i32>,
+    pub timing: Timing,
+    /// Daylight saving correction t_d of Eq. 9, hours.
+    pub daylight_saving: f64,
+    pub turbidity: f64,
+    pub sky: SkyType,
+    /// `-g`, passed on (and used by `--emit`); gensky's 0.2 when absent.
+    pub ground_reflectance: Option<f64>,
+    pub generator: Generator,
+    pub solar_position: SolarPosition,
+    /// Normalise the sky exactly (`--exact-norm`) instead of by the
+    /// generator's approximation.
+    pub exact_norm: bool,
+    /// Reproduce real gendaylit's `-ang` defect: its day of year stays 0,
+    /// so Perez's sky brightness uses January's sun-earth distance. Off by
+    /// default (ours uses the true date); on for comparisons.
+    pub gendaylit_day_zero: bool,
+}
+
+/// The year SPA uses when `-y` is not given.
+pub const DEFAULT_SPA_YEAR: i32 = 2001;
+/// gensky's default ground reflectance.
+pub const DEFAULT_GROUND_REFLECTANCE: f64 = 0.2;
+/// The thesis's default turbidity (section 4.3.1).
+pub const DEFAULT_TURBIDITY: f64 = 3.4;
+
+impl Request {
+    /// The thesis's defaults at a date and clock hour: Perth, T = 3.4,
+    /// gensky's sunny sky.
+    pub fn perth(month: u32, day: u32, hour: f64) -> Request {
+        Request {
+            site: Site::PERTH,
+            year: None,
+            timing: Timing::Date {
+                month,
+                day,
+                hour,
+                solar: false,
+            },
+            daylight_saving: 0.0,
+            turbidity: DEFAULT_TURBIDITY,
+            sky: SkyType::Sunny,
+            ground_reflectance: None,
+            generator: Generator::Gensky,
+            solar_position: SolarPosition::Ies,
+            exact_norm: false,
+            gendaylit_day_zero: false,
+        }
+    }
+}
+
+/// What can go wrong: bad input values (exit 1) or a contradictory
+/// command line (exit 2).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Error {
+    Input(String),
+    Usage(String),
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Error::Input(m) | Error::Usage(m) => f.write_str(m),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+/// The model's answer with what it warns about.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    pub irradiance: Irradiance,
+    /// Day of the year, when a date was given.
+    pub day_of_year: Option<u32>,
+    /// Warnings for stderr (the binary counts them).
+    pub warnings: Vec<String>,
+}
+
+/// Runs the model for a request.
+pub fn evaluate(req: &Request) -> Result<Evaluation, Error> {
+    req.site.check().map_err(Error::Input)?;
+    let mut warnings = Vec::new();
+    if let Some(g) = req.ground_reflectance {
+        if !g.is_finite() || !(0.0..=1.0).contains(&g) {
+            return Err(Error::Input(format!(
+                "ground reflectance '{g}' out of range, expected 0 to 1"
+            )));
+        }
+    }
+    if !req.daylight_saving.is_finite() || req.daylight_saving.abs() > 2.0 {
+        return Err(Error::Input(format!(
+            "daylight saving '{}' h out of range, expected -2 to 2",
+            req.daylight_saving
+        )));
+    }
+    if let Some(w) =
+        model::check_turbidity(req.turbidity, req.sky.sunshine()).map_err(Error::Input)?
+    {
+        warnings.push(w);
+    }
+    let sunshine = req.sky.sunshine();
+    let (irr, day) = match req.timing {
+        Timing::Date {
+            month,
+            day,
+            hour,
+            solar,
+        } => {
+            model::check_date(month, day, req.year).map_err(Error::Input)?;
+            if !hour.is_finite() || !(0.0..=24.0).contains(&hour) {
+                return Err(Error::Input(format!(
+                    "hour '{hour}' out of range, expected 0 to 24"
+                )));
+            }
+            let j = model::julian_day(month, day, req.year);
+            let irr = match req.solar_position {
+                SolarPosition::Ies => model::evaluate(
+                    &req.site,
+                    j,
+                    hour,
+                    solar,
+                    req.daylight_saving,
+                    req.turbidity,
+                    sunshine,
+                ),
+                SolarPosition::Spa => {
+                    let year = req.year.unwrap_or(DEFAULT_SPA_YEAR);
+                    let p = spa::for_site(
+                        &req.site,
+                        year,
+                        month,
+                        day,
+                        hour,
+                        solar,
+                        req.daylight_saving,
+                    );
+                    let sun = SunPosition {
+                        altitude: p.elevation.to_radians(),
+                        azimuth: p.azimuth_south_west().to_radians(),
+                    };
+                    let mut irr = model::irradiance_at(
+                        sun,
+                        Some(f64::from(j)),
+                        req.site.height,
+                        req.turbidity,
+                        sunshine,
+                    );
+                    irr.solar_time = Some(p.solar_time);
+                    irr.declination = Some(p.declination.to_radians());
+                    irr
+                }
+            };
+            (irr, Some(j))
+        }
+        Timing::Angles {
+            altitude,
+            azimuth,
+            date,
+        } => {
+            if !altitude.is_finite() || altitude.abs() > 90.0 {
+                return Err(Error::Input(format!(
+                    "altitude '{altitude}' out of range, expected -90 to 90"
+                )));
+            }
+            if !azimuth.is_finite() || azimuth.abs() > 360.0 {
+                return Err(Error::Input(format!(
+                    "azimuth '{azimuth}' out of range, expected -360 to 360"
+                )));
+            }
+            let j = match date {
+                Some((m, d)) => {
+                    model::check_date(m, d, req.year).map_err(Error::Input)?;
+                    Some(model::julian_day(m, d, req.year))
+                }
+                None => None,
+            };
+            let sun = SunPosition {
+                altitude: altitude.to_radians(),
+                azimuth: azimuth.to_radians(),
+            };
+            (
+                model::irradiance_at(
+                    sun,
+                    j.map(f64::from),
+                    req.site.height,
+                    req.turbidity,
+                    sunshine,
+                ),
+                j,
+            )
+        }
+    };
+    if irr.sun.altitude <= 0.0 {
+        warnings.push(format!(
+            "sun at or below the horizon (altitude {:.3} degrees): no direct or diffuse light",
+            irr.sun.altitude.to_degrees()
+        ));
+    }
+    Ok(Evaluation {
+        irradiance: irr,
+        day_of_year: day,
+        warnings,
+    })
+}
+
+/// A number with three decimals as the thesis prints them, never "-0.000".
+fn three(x: f64) -> String {
+    let s = format!("{x:.3}");
+    if s == "-0.000" {
+        "0.000".to_string()
+    } else {
+        s
+    }
+}
+
+/// The one line genrad prints by default: the gensky or gendaylit command.
+pub fn command_line(req: &Request, ev: &Evaluation) -> Result<String, Error> {
+    let r = &ev.irradiance;
+    let (alt, az) = (
+        three(r.sun.altitude.to_degrees()),
+        three(r.sun.azimuth.to_degrees()),
+    );
+    let g = req
+        .ground_reflectance
+        .map(|g| format!(" -g {g}"))
+        .unwrap_or_default();
+    match req.generator {
+        Generator::Gensky => Ok(format!(
+            "gensky -ang {alt} {az} -R {} -B {}{}{g}",
+            three(r.direct_horizontal),
+            three(r.diffuse_horizontal),
+            req.sky.gensky_flag()
+        )),
+        Generator::Gendaylit(units) => {
+            let flag = req.sky.gendaylit_flag()?;
+            if r.sun.altitude <= 0.0 {
+                return Err(Error::Input(format!(
+                    "sun below the horizon (altitude {:.3} degrees): gendaylit has no night sky, use --emit for a black one",
+                    r.sun.altitude.to_degrees()
+                )));
+            }
+            Ok(format!(
+                "gendaylit -ang {alt} {az} -W {} {} -O {}{flag}{g}",
+                three(r.direct_normal),
+                three(r.diffuse_horizontal),
+                units as i32
+            ))
+        }
+    }
+}
+
+/// `--json`: every intermediate value, angles in degrees, irradiance in W/m².
+pub fn json(req: &Request, ev: &Evaluation) -> Result<String, Error> {
+    #[derive(serde::Serialize)]
+    struct SkyJson {
+        generator: &'static str,
+        /// The generator's arguments, as the command line passes them.
+        arguments: Option<Vec<String>>,
+        command: Option<String>,
+    }
+    #[derive(serde::Serialize)]
+    struct Out {
+        julian_day: Option<u32>,
+        solar_time: Option<f64>,
+        declination: Option<f64>,
+        altitude: f64,
+        azimuth: f64,
+        extraterrestrial: f64,
+        pressure_ratio: f64,
+        air_mass: f64,
+        extinction: f64,
+        direct_normal: f64,
+        direct_horizontal: f64,
+        diffuse_horizontal: f64,
+        turbidity: f64,
+        solar_position: &'static str,
+        sky: SkyJson,
+    }
+    let r = &ev.irradiance;
+    let command = command_line(req, ev).ok();
+    let out = Out {
+        julian_day: ev.day_of_year,
+        solar_time: r.solar_time,
+        declination: r.declination.map(f64::to_degrees),
+        altitude: r.sun.altitude.to_degrees(),
+        azimuth: r.sun.azimuth.to_degrees(),
+        extraterrestrial: r.extraterrestrial,
+        pressure_ratio: r.pressure_ratio,
+        air_mass: r.air_mass,
+        extinction: r.extinction,
+        direct_normal: r.direct_normal,
+        direct_horizontal: r.direct_horizontal,
+        diffuse_horizontal: r.diffuse_horizontal,
+        turbidity: req.turbidity,
+        solar_position: match req.solar_position {
+            SolarPosition::Ies => "ies",
+            SolarPosition::Spa => "spa",
+        },
+        sky: SkyJson {
+            generator: match req.generator {
+                Generator::Gensky => "gensky",
+                Generator::Gendaylit(_) => "gendaylit",
+            },
+            arguments: command
+                .as_ref()
+                .map(|c| c.split_whitespace().skip(1).map(str::to_string).collect()),
+            command,
+        },
+    };
+    serde_json::to_string_pretty(&out).map_err(|e| Error::Input(e.to_string()))
+}
+
+/// The sky genrad's answer describes, as our own port of the generator
+/// it would have called.
+pub fn sky_for(req: &Request, ev: &Evaluation) -> Result<sky::Sky, Error> {
+    let r = &ev.irradiance;
+    let g = req.ground_reflectance.unwrap_or(DEFAULT_GROUND_REFLECTANCE);
+    match req.generator {
+        Generator::Gensky => {
+            let (cie, sun) = match req.sky {
+                SkyType::Sunny => (CieSky::Clear, true),
+                SkyType::ClearNoSun => (CieSky::Clear, false),
+                SkyType::Overcast => (CieSky::Overcast, false),
+                SkyType::Intermediate => (CieSky::Intermediate, false),
+                SkyType::IntermediateSun => (CieSky::Intermediate, true),
+                SkyType::Uniform => (CieSky::Uniform, false),
+            };
+            Ok(sky::cie_sky(&CieInput {
+                altitude: r.sun.altitude,
+                azimuth: r.sun.azimuth,
+                sky: cie,
+                sun,
+                direct_horizontal: r.direct_horizontal,
+                diffuse_horizontal: r.diffuse_horizontal,
+                ground_reflectance: g,
+                exact_norm: req.exact_norm,
+            }))
+        }
+        Generator::Gendaylit(units) => {
+            req.sky.gendaylit_flag()?;
+            let day = if req.gendaylit_day_zero {
+                Some(0)
+            } else {
+                ev.day_of_year
+            };
+            // Without a date, the mean sun-earth distance, as Eq. 13 uses.
+            let ecc = day.map_or(1.0, |d| sky::eccentricity(f64::from(d)));
+            Ok(sky::perez_sky(&PerezInput {
+                altitude: r.sun.altitude,
+                azimuth: r.sun.azimuth,
+                direct_normal: r.direct_normal,
+                diffuse_horizontal: r.diffuse_horizontal,
+                eccentricity: ecc,
+                units,
+                sun: req.sky == SkyType::Sunny,
+                cloudy: req.sky == SkyType::Overcast,
+                ground_reflectance: g,
+                exact_norm: req.exact_norm,
+            }))
+        }
+    }
+}
+
+/// `--emit`: the Radiance sky description (after the caller's provenance
+/// line), with the hemisphere check in a comment. `scene` adds the glow
+/// sources of sky and ground.
+pub fn emit(req: &Request, ev: &Evaluation, scene: bool) -> Result<(String, Closure), Error> {
+    let s = sky_for(req, ev)?;
+    let closure = sky::check(&s);
+    let r = &ev.irradiance;
+    let mut out = String::new();
+    if let Some(t) = r.solar_time {
+        out.push_str(&format!("# Local solar time: {:.2}\n", t));
+    }
+    out.push_str(&format!(
+        "# Solar altitude and azimuth: {} {}\n",
+        sky::num(r.sun.altitude.to_degrees()),
+        sky::num(r.sun.azimuth.to_degrees())
+    ));
+    out.push_str(&format!(
+        "# genrad irradiance: direct normal {} direct horizontal {} diffuse horizontal {} W/m2\n",
+        sky::num(r.direct_normal),
+        sky::num(r.direct_horizontal),
+        sky::num(r.diffuse_horizontal)
+    ));
+    sky::write_sky(&s, Some(&closure), scene, &mut out);
+    Ok((out, closure))
+}
+
+/// `-defaults`: the defaults, one option a line, as section 4.3.1 lists them.
+pub fn defaults_text() -> String {
+    let s = Site::PERTH;
+    format!(
+        "-a {}\t\t# Site latitude (deg)\n-o {}\t\t# Site longitude (deg)\n-m {:.1}\t\t# Site meridian (deg)\n-h {}\t\t# Site altitude (km)\n-t {}\t\t# Site turbidity\n",
+        s.latitude, s.longitude, s.meridian, s.height, DEFAULT_TURBIDITY
+    )
+}
+
+/// Parses gensky's hour: decimal (`10.5`) or `H:MM`, a leading `+` for
+/// solar time. Returns (hours, solar).
+pub fn parse_hour(s: &str) -> Result<(f64, bool), String> {
+    let (solar, body) = match s.strip_prefix('+') {
+        Some(b) => (true, b),
+        None => (false, s),
+    };
+    let bad = || {
+        format!("hour '{s}' not understood, expected decimal hours (10.5) or H:MM (10:30), '+' for solar time")
+    };
+    let h = if let Some((h, m)) = body.split_once(':') {
+        let hh: u32 = h.parse().map_err(|_| bad())?;
+        if m.len() != 2 {
+            return Err(bad());
+        }
+        let mm: u32 = m.parse().map_err(|_| bad())?;
+        if mm >= 60 {
+            return Err(format!("minutes in '{s}' out of range, expected 00 to 59"));
+        }
+        f64::from(hh) + f64::from(mm) / 60.0
+    } else {
+        if body.is_empty() || !body.chars().all(|c| c.is_ascii_digit() || c == '.') {
+            return Err(bad());
+        }
+        body.parse::<f64>().map_err(|_| bad())?
+    };
+    if !(0.0..=24.0).contains(&h) {
+        return Err(format!("hour '{s}' out of range, expected 0 to 24"));
+    }
+    Ok((h, solar))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn thesis(t: f64, sky: SkyType, generator: Generator) -> String {
+        let mut r = Request::perth(3, 4, 11.0);
+        r.turbidity = t;
+        r.sky = sky;
+        r.generator = generator;
+        command_line(&r, &evaluate(&r).unwrap()).unwrap()
+    }
+
+    #[test]
+    fn the_three_thesis_examples() {
+        assert_eq!(
+            thesis(2.75, SkyType::Sunny, Generator::Gensky),
+            "gensky -ang 57.707 -135.591 -R 841.474 -B 101.689"
+        );
+        assert_eq!(
+            thesis(
+                2.75,
+                SkyType::Sunny,
+                Generator::Gendaylit(PerezUnits::Visible)
+            ),
+            "gendaylit -ang 57.707 -135.591 -W 995.439 101.689 -O 0"
+        );
+        assert_eq!(
+            thesis(
+                -4.5,
+                SkyType::Overcast,
+                Generator::Gendaylit(PerezUnits::Visible)
+            ),
+            "gendaylit -ang 57.707 -135.591 -W 0.000 159.569 -O 0 -c"
+        );
+    }
+
+    #[test]
+    fn hours() {
+        assert_eq!(parse_hour("11"), Ok((11.0, false)));
+        assert_eq!(parse_hour("10:30"), Ok((10.5, false)));
+        assert_eq!(parse_hour("+12"), Ok((12.0, true)));
+        assert_eq!(parse_hour("+9:15"), Ok((9.25, true)));
+        assert_eq!(parse_hour("24"), Ok((24.0, false)));
+        assert!(parse_hour("24:01").is_err());
+        assert!(parse_hour("10:75").is_err());
+        assert!(parse_hour("10PST").is_err());
+        assert!(parse_hour("-1").is_err());
+        assert!(parse_hour("").is_err());
+    }
+
+    #[test]
+    fn gendaylit_has_no_intermediate_sky() {
+        let mut r = Request::perth(3, 4, 11.0);
+        r.sky = SkyType::Intermediate;
+        r.generator = Generator::Gendaylit(PerezUnits::Visible);
+        let e = command_line(&r, &evaluate(&r).unwrap()).unwrap_err();
+        assert!(
+            matches!(e, Error::Usage(ref m) if m.contains("'-i'")),
+            "{e:?}"
+        );
+    }
+}

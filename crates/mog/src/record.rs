@@ -16,7 +16,11 @@ pub struct Loc {
 
 impl Loc {
     pub fn new(file: impl Into<Arc<str>>, line: u32, col: u32) -> Loc {
-        Loc { file: file.into(), line, col }
+        Loc {
+            file: file.into(),
+            line,
+            col,
+        }
     }
     /// A location for records made in code rather than read from a file.
     pub fn generated() -> Loc {
@@ -211,7 +215,9 @@ impl Instance {
         let c = t.to_cols_array();
         Instance {
             name: name.into(),
-            matrix: [c[0], c[4], c[8], c[12], c[1], c[5], c[9], c[13], c[2], c[6], c[10], c[14]],
+            matrix: [
+                c[0], c[4], c[8], c[12], c[1], c[5], c[9], c[13], c[2], c[6], c[10], c[14],
+            ],
         }
     }
 }
@@ -326,7 +332,10 @@ impl Record {
     }
     /// True for `units`, `up`, `north`, `origin`.
     pub fn is_header(&self) -> bool {
-        matches!(self, Record::Units(_) | Record::Up(_) | Record::North(_) | Record::Origin(_))
+        matches!(
+            self,
+            Record::Units(_) | Record::Up(_) | Record::North(_) | Record::Origin(_)
+        )
     }
 }
 
@@ -345,4 +354,208 @@ pub struct Header {
     /// Degrees clockwise from +Y to true north, seen from +up.
     pub north: f64,
     pub origin: DVec3,
+}
+
+/// Checks a name for `material`, `matinfo`, `define` and `instance`: one
+/// token of printable characters, no `#`.
+pub fn check_token_name(what: &str, s: &str) -> Result<(), String> {
+    if s.is_empty() {
+        return Err(format!("empty {what} name"));
+    }
+    if let Some(c) = s
+        .chars()
+        .find(|c| c.is_whitespace() || c.is_control() || *c == '#')
+    {
+        return Err(format!(
+            "{what} name '{s}' contains {c:?}; expected one token without blanks or '#'"
+        ));
+    }
+    Ok(())
+}
+
+/// Checks an `object` name: the rest of a line, so blanks inside are fine,
+/// but not at either end (the reader trims them) and no line breaks.
+pub fn check_object_name(s: &str) -> Result<(), String> {
+    if s.chars().any(|c| c.is_control() && c != '\t') {
+        return Err(format!("object name {s:?} contains a control character"));
+    }
+    if s.trim_matches([' ', '\t']) != s {
+        return Err(format!("object name {s:?} has leading or trailing blanks"));
+    }
+    Ok(())
+}
+
+fn finite(what: &str, xs: &[f64]) -> Result<(), String> {
+    match xs.iter().find(|x| !x.is_finite()) {
+        Some(x) => Err(format!("non-finite number '{x}' in '{what}'")),
+        None => Ok(()),
+    }
+}
+
+fn finite_v(what: &str, vs: &[DVec3]) -> Result<(), String> {
+    for v in vs {
+        finite(what, &v.to_array())?;
+    }
+    Ok(())
+}
+
+fn radius(what: &str, name: &str, r: f64) -> Result<(), String> {
+    if r < 0.0 {
+        return Err(format!(
+            "negative {name} '{r}' in '{what}'; expected a radius >= 0"
+        ));
+    }
+    Ok(())
+}
+
+fn nonzero(what: &str, name: &str, v: DVec3) -> Result<(), String> {
+    if v == DVec3::ZERO {
+        return Err(format!(
+            "zero {name} vector in '{what}'; expected a direction"
+        ));
+    }
+    Ok(())
+}
+
+impl Record {
+    /// Checks the rules one record obeys on its own (the rules in
+    /// `docs/formats/mog.md` that need no other record): finite numbers, at
+    /// least 3 vertices per loop, radii >= 0, non-zero directions, sweep in
+    /// (0, 360], names that read back. The reader applies it to every record it
+    /// yields and the writer to every record it writes, so whatever is written
+    /// can be read. Degenerate but meaningful values (a zero radius, a zero-area
+    /// polygon) pass: the tools that lose them warn.
+    pub fn validate(&self) -> Result<(), String> {
+        let kw = self.keyword();
+        match self {
+            Record::Comment(t) => {
+                if t.contains(['\n', '\r']) {
+                    return Err("comment contains a line break".into());
+                }
+            }
+            Record::Units(_) | Record::Up(_) | Record::EndDef => {}
+            Record::North(d) => finite(kw, &[*d])?,
+            Record::Origin(o) => finite_v(kw, &[*o])?,
+            Record::Material(m) => check_token_name("material", m)?,
+            Record::Object(o) => check_object_name(o)?,
+            Record::MatInfo(mi) => {
+                check_token_name("material", &mi.code)?;
+                for c in [mi.colour, mi.edge_colour].into_iter().flatten() {
+                    finite(kw, &c)?;
+                }
+                for x in [mi.metallic, mi.roughness, mi.specular, mi.transmission]
+                    .into_iter()
+                    .flatten()
+                {
+                    finite(kw, &[x])?;
+                }
+                if let Some(s) = &mi.source {
+                    check_token_name("source", s)?;
+                }
+            }
+            Record::Polygon(p) => {
+                if p.outer.len() < 3 {
+                    return Err(format!(
+                        "polygon with {} vertices; expected at least 3",
+                        p.outer.len()
+                    ));
+                }
+                finite_v(kw, &p.outer)?;
+                for h in &p.holes {
+                    if h.len() < 3 {
+                        return Err(format!(
+                            "hole with {} vertices; expected at least 3",
+                            h.len()
+                        ));
+                    }
+                    finite_v(kw, h)?;
+                }
+            }
+            Record::Sphere(s) => {
+                finite_v(kw, &[s.centre])?;
+                finite(kw, &[s.radius])?;
+                radius(kw, "radius", s.radius)?;
+            }
+            Record::Cylinder(c) => {
+                finite_v(kw, &[c.p0, c.p1])?;
+                finite(kw, &[c.radius])?;
+                radius(kw, "radius", c.radius)?;
+            }
+            Record::Reducer(r) => {
+                finite_v(kw, &[r.p0, r.p1])?;
+                finite(kw, &[r.r0, r.r1])?;
+                radius(kw, "radius", r.r0)?;
+                radius(kw, "radius", r.r1)?;
+            }
+            Record::Torus(t) => {
+                finite_v(kw, &[t.centre, t.axis, t.start])?;
+                finite(kw, &[t.bend_radius, t.pipe_radius, t.sweep_deg])?;
+                nonzero(kw, "axis", t.axis)?;
+                nonzero(kw, "start", t.start)?;
+                if t.axis.cross(t.start) == DVec3::ZERO {
+                    return Err("start direction parallel to the axis in 'torus'; expected a direction across the axis".into());
+                }
+                radius(kw, "bend radius", t.bend_radius)?;
+                radius(kw, "pipe radius", t.pipe_radius)?;
+                if !(t.sweep_deg > 0.0 && t.sweep_deg <= 360.0) {
+                    return Err(format!(
+                        "sweep '{}' in 'torus'; expected degrees in (0, 360]",
+                        t.sweep_deg
+                    ));
+                }
+            }
+            Record::Disc(d) => {
+                finite_v(kw, &[d.centre, d.normal])?;
+                finite(kw, &[d.radius, d.inner_radius])?;
+                nonzero(kw, "normal", d.normal)?;
+                radius(kw, "radius", d.radius)?;
+                radius(kw, "inner radius", d.inner_radius)?;
+                if d.inner_radius > d.radius {
+                    return Err(format!(
+                        "inner radius '{}' larger than radius '{}' in 'disc'",
+                        d.inner_radius, d.radius
+                    ));
+                }
+            }
+            Record::Vertices(v) => {
+                finite_v(kw, &v.positions)?;
+                if let Some(n) = &v.normals {
+                    if n.len() != v.positions.len() {
+                        return Err(format!(
+                            "{} normals for {} vertices",
+                            n.len(),
+                            v.positions.len()
+                        ));
+                    }
+                    finite_v(kw, n)?;
+                }
+                if let Some(uv) = &v.uvs {
+                    if uv.len() != v.positions.len() {
+                        return Err(format!(
+                            "{} texture coordinates for {} vertices",
+                            uv.len(),
+                            v.positions.len()
+                        ));
+                    }
+                    for t in uv {
+                        finite(kw, t)?;
+                    }
+                }
+            }
+            Record::Face(f) => {
+                if f.indices.len() < 3 {
+                    return Err(format!(
+                        "face with {} indices; expected at least 3",
+                        f.indices.len()
+                    ));
+                }
+            }
+            Record::Define(n) => check_token_name("definition", n)?,
+            Record::Instance(i) => {
+                check_token_name("definition", &i.name)?;
+                finite(kw, &i.matrix)?;
+            }
+        }
+        Ok(())
+    }
 }

@@ -1,0 +1,73 @@
+use clap::Parser;
+use cliutil::Failure;
+use std::path::PathBuf;
+
+mod common;
+
+/// Triangulate MOG polygons and mesh faces.
+///
+/// Every polygon, concave or with holes, becomes 3-vertex polygons; every
+/// mesh `face` of more than three vertices becomes 3-index faces of the same
+/// vertex table (so normals and texture coordinates stay with them). The
+/// triangles are made of the input's own vertices, never moved; they cover
+/// the face exactly (total area kept to rounding), lie inside it, face the
+/// same way, and none has zero area. Slightly non-planar faces are
+/// triangulated in their best-fit plane. Triangles and every other record
+/// pass through unchanged, comments in order after this program's own
+/// provenance line.
+///
+/// A face whose holes lie outside it, whose loops cross, or whose hole is
+/// tilted out of its plane stops the run with its location and object
+/// (exit 1, no output file). Zero-area polygons and faces are dropped with a
+/// warning (--strict makes it an error).
+#[derive(Parser, Debug)]
+#[command(
+    name = "mogtri",
+    version,
+    after_help = "EXAMPLES:
+  cat 00001_polygons.mog | mogpunch | mogtri | mogshare | mog2rad
+      the thesis pipeline for one material
+  mogtri -o house_tri.mog house.mog
+      triangulate a whole model"
+)]
+struct Args {
+    /// MOG file; `-` or none reads standard input.
+    file: Option<PathBuf>,
+    /// Write to FILE instead of standard output (only on success).
+    #[arg(short = 'o', long = "output", value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Treat warnings (zero-area faces) as errors.
+    #[arg(long)]
+    strict: bool,
+}
+
+const PROG: &str = "mogtri";
+
+fn main() -> std::process::ExitCode {
+    let args: Args = cliutil::parse_args();
+    cliutil::run(PROG, || run(&args))
+}
+
+fn run(args: &Args) -> Result<(), Failure> {
+    let (name, input) = cliutil::open_input(args.file.as_deref())?;
+    let reader = mog::read::Reader::new(input, &name);
+    let out = cliutil::Output::create(args.output.as_deref())?;
+    let mut writer = mog::write::Writer::new(out, &cliutil::provenance_line(PROG))?;
+    let mut warnings = cliutil::Warnings::new(PROG, args.strict);
+    let mut sink = |kind: &str, msg: &str| warnings.warn(kind, msg).map_err(|f| f.to_string());
+    mog::geom::filter::triangulate_stream(reader, &mut writer, &mut sink)
+        .map_err(common::failure)?;
+    warnings.summarize();
+    writer.into_inner().finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn verify_cli() {
+        Args::command().debug_assert();
+    }
+}

@@ -1,0 +1,195 @@
+//! `moginfo`: what a MOG stream holds. Counts by record kind, surfaces by
+//! material, the bounding box and the total surface area, with every length
+//! converted to metres.
+//!
+//! Streams through [`Flatten`]-style expansion: only definitions are kept,
+//! so a file of any size can be summarised. Counts are of the records in the
+//! stream as written; materials, box and area are of the placed scene
+//! (instances expanded), which is what a renderer sees and what a `.rif`
+//! ZONE must enclose.
+
+use crate::error::Error;
+use crate::measure::{self, Bbox};
+use crate::read::Reader;
+use crate::record::*;
+use crate::scene::{Builder, Item};
+use std::collections::BTreeMap;
+use std::fmt::Write as _;
+use std::io::BufRead;
+
+/// The summary of a stream.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Info {
+    pub file: String,
+    pub header: Header,
+    /// Records in the stream by kind name (`polygons`, ..., `meshes` = vertex
+    /// tables, `faces`, `instances`, `definitions`, `holes`, `comments`).
+    pub counts: BTreeMap<&'static str, u64>,
+    /// Placed surfaces by material code.
+    pub materials: BTreeMap<String, u64>,
+    /// Placed surfaces in all.
+    pub surfaces: u64,
+    /// Extent of every placed surface, in metres (empty for no surfaces).
+    pub bbox: Bbox,
+    /// Total area of the placed surfaces, m².
+    pub area: f64,
+}
+
+const COUNT_KEYS: [&str; 12] = [
+    "polygons",
+    "holes",
+    "spheres",
+    "cylinders",
+    "reducers",
+    "tori",
+    "discs",
+    "meshes",
+    "faces",
+    "instances",
+    "definitions",
+    "comments",
+];
+
+/// Reads a whole stream and summarises it.
+pub fn info<R: BufRead>(reader: Reader<R>) -> Result<Info, Error> {
+    let mut inf = Info {
+        file: reader.file_name().to_string(),
+        bbox: Bbox::EMPTY,
+        ..Info::default()
+    };
+    for k in COUNT_KEYS {
+        inf.counts.insert(k, 0);
+    }
+    let mut b = Builder::new();
+    let mut placed = Vec::new();
+    // Lengths are converted once the header is known (it precedes geometry).
+    let mut metres = 1.0;
+    for r in reader {
+        let rec = r?;
+        let key = match &rec.record {
+            Record::Polygon(p) => {
+                *inf.counts.get_mut("holes").expect("key") += p.holes.len() as u64;
+                Some("polygons")
+            }
+            Record::Sphere(_) => Some("spheres"),
+            Record::Cylinder(_) => Some("cylinders"),
+            Record::Reducer(_) => Some("reducers"),
+            Record::Torus(_) => Some("tori"),
+            Record::Disc(_) => Some("discs"),
+            Record::Vertices(_) => Some("meshes"),
+            Record::Face(_) => Some("faces"),
+            Record::Instance(_) => Some("instances"),
+            Record::Define(_) => Some("definitions"),
+            Record::Comment(_) => Some("comments"),
+            Record::Units(u) => {
+                metres = u.metres();
+                None
+            }
+            _ => None,
+        };
+        if let Some(k) = key {
+            *inf.counts.get_mut(k).expect("key") += 1;
+        }
+        match b.push(rec)? {
+            Some(Item::Placement(p)) => {
+                placed.clear();
+                b.expand(&p, &mut placed)?;
+                for it in &placed {
+                    add(&mut inf, it, metres);
+                }
+            }
+            Some(it) => add(&mut inf, &it, metres),
+            None => {}
+        }
+    }
+    inf.header = b.context().header().clone();
+    Ok(inf)
+}
+
+fn add(inf: &mut Info, item: &Item, metres: f64) {
+    let Item::Surface(s) = item else { return };
+    inf.surfaces += 1;
+    *inf.materials.entry(s.material.clone()).or_insert(0) += 1;
+    let e = measure::extent(&s.geometry);
+    if !e.is_empty() {
+        inf.bbox.add_box(&Bbox {
+            min: e.min * metres,
+            max: e.max * metres,
+        });
+    }
+    inf.area += measure::area(&s.geometry) * metres * metres;
+}
+
+impl Info {
+    /// One JSON object: `file`, `units`, `up`, `north`, `origin` (metres),
+    /// `counts`, `materials`, `surfaces`, `bbox` (`{"min":[x,y,z],"max":[x,y,z]}`
+    /// in metres, or null without surfaces) and `area` (m²). Keys sorted.
+    pub fn to_json(&self) -> serde_json::Value {
+        use serde_json::{json, Map, Value};
+        let counts: Map<String, Value> = self
+            .counts
+            .iter()
+            .map(|(k, v)| (k.to_string(), json!(v)))
+            .collect();
+        let materials: Map<String, Value> = self
+            .materials
+            .iter()
+            .map(|(k, v)| (k.clone(), json!(v)))
+            .collect();
+        let m = self.header.units.metres();
+        let o = self.header.origin * m;
+        json!({
+            "file": self.file,
+            "units": self.header.units.token(),
+            "up": self.header.up.token(),
+            "north": self.header.north,
+            "origin": [o.x, o.y, o.z],
+            "counts": counts,
+            "materials": materials,
+            "surfaces": self.surfaces,
+            "bbox": if self.bbox.is_empty() { Value::Null } else {
+                json!({"min": self.bbox.min.to_array(), "max": self.bbox.max.to_array()})
+            },
+            "area": self.area,
+        })
+    }
+
+    /// The human-readable report.
+    pub fn to_text(&self) -> String {
+        use crate::write::fmt_f64 as f;
+        let mut s = String::new();
+        let h = &self.header;
+        let _ = writeln!(s, "file       {}", self.file);
+        let _ = writeln!(
+            s,
+            "units      {} ({} m)",
+            h.units.token(),
+            f(h.units.metres())
+        );
+        let _ = writeln!(s, "up         {}", h.up.token());
+        let _ = writeln!(s, "north      {} degrees", f(h.north));
+        let o = h.origin * h.units.metres();
+        let _ = writeln!(s, "origin     {} {} {} m", f(o.x), f(o.y), f(o.z));
+        let _ = writeln!(s, "records");
+        for (k, v) in &self.counts {
+            if *v > 0 {
+                let _ = writeln!(s, "  {k:<12} {v}");
+            }
+        }
+        let _ = writeln!(s, "surfaces   {} placed", self.surfaces);
+        for (k, v) in &self.materials {
+            let _ = writeln!(s, "  {k:<12} {v}");
+        }
+        if self.bbox.is_empty() {
+            let _ = writeln!(s, "bbox       none");
+        } else {
+            let (a, b) = (self.bbox.min, self.bbox.max);
+            let _ = writeln!(s, "bbox min   {} {} {} m", f(a.x), f(a.y), f(a.z));
+            let _ = writeln!(s, "bbox max   {} {} {} m", f(b.x), f(b.y), f(b.z));
+            let d = b - a;
+            let _ = writeln!(s, "size       {} {} {} m", f(d.x), f(d.y), f(d.z));
+        }
+        let _ = writeln!(s, "area       {} m2", f(self.area));
+        s
+    }
+}

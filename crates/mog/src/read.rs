@@ -1,0 +1,844 @@
+//! The streaming MOG reader: an iterator of records, each with its
+//! `file:line:col`.
+//!
+//! It holds one line of look-ahead (a polygon's `hole` sub-records follow it)
+//! and the record being built, so memory does not grow with the stream. Lines
+//! are split into tokens with nom; numbers are converted by `f64::from_str`,
+//! which accepts exactly the format's decimal grammar (and the words inf and
+//! nan, refused as non-finite) and rounds correctly, so write-then-read is the
+//! identity; nom's float grammar tells an overflow from a word in messages. Every record passes [`Record::validate`] and
+//! the cross-record grammar before it is yielded. After the first error the
+//! iterator ends: a stream is either read whole or reported at one place.
+
+use crate::error::ReadError;
+use crate::grammar::Grammar;
+use crate::record::*;
+use glam::DVec3;
+use nom::bytes::complete::take_till1;
+use nom::character::complete::space0;
+use nom::number::complete::recognize_float;
+use std::io::BufRead;
+use std::sync::Arc;
+
+/// Reads MOG records from any buffered input.
+///
+/// ```
+/// let text = "mog 1\n# made by hand\nmaterial 00001\nsphere 0 0 1 0.5\n";
+/// let recs: Vec<_> = mog::read::Reader::new(text.as_bytes(), "hand.mog")
+///     .collect::<Result<_, _>>()
+///     .unwrap();
+/// assert_eq!(recs.len(), 3);
+/// assert_eq!(recs[2].loc.to_string(), "hand.mog:4:1");
+/// ```
+pub struct Reader<R> {
+    input: R,
+    file: Arc<str>,
+    /// The current line, valid when `have_line`.
+    line: String,
+    line_no: u32,
+    have_line: bool,
+    /// Token byte ranges of `line`.
+    toks: Vec<(usize, usize)>,
+    state: State,
+    grammar: Grammar,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum State {
+    Start,
+    Body,
+    Done,
+}
+
+type Res<T> = Result<T, ReadError>;
+
+impl<R: BufRead> Reader<R> {
+    /// A reader of `input`; `file_name` is used in locations.
+    pub fn new(input: R, file_name: &str) -> Reader<R> {
+        Reader {
+            input,
+            file: Arc::from(file_name),
+            line: String::new(),
+            line_no: 0,
+            have_line: false,
+            toks: Vec::new(),
+            state: State::Start,
+            grammar: Grammar::default(),
+        }
+    }
+
+    /// The name used in locations.
+    pub fn file_name(&self) -> &str {
+        &self.file
+    }
+
+    fn loc(&self, line: u32, col: u32) -> Loc {
+        Loc {
+            file: self.file.clone(),
+            line,
+            col,
+        }
+    }
+
+    fn err_at(&self, tok: usize, msg: impl Into<String>) -> ReadError {
+        let col = match self.toks.get(tok) {
+            Some(&(s, _)) => self.col_of(s),
+            None => self.col_of(self.line.trim_end_matches([' ', '\t']).len()),
+        };
+        ReadError::new(self.loc(self.line_no, col), msg)
+    }
+
+    fn col_of(&self, byte: usize) -> u32 {
+        let b = byte.min(self.line.len());
+        let prefix = self.line.get(..b).unwrap_or(&self.line);
+        (prefix.chars().count() + 1) as u32
+    }
+
+    fn tok(&self, i: usize) -> &str {
+        let (s, e) = self.toks[i];
+        &self.line[s..e]
+    }
+
+    /// Makes the next non-blank line current; false at the end of input.
+    fn fill(&mut self) -> Res<bool> {
+        if self.have_line {
+            return Ok(true);
+        }
+        loop {
+            // The line's buffer moves between `bytes` and `line` without
+            // copying: read as bytes (so bad UTF-8 gets a column), then
+            // validated in place.
+            let mut bytes = std::mem::take(&mut self.line).into_bytes();
+            bytes.clear();
+            let n = self.input.read_until(b'\n', &mut bytes).map_err(|e| {
+                ReadError::new(self.loc(self.line_no + 1, 1), format!("cannot read: {e}"))
+            })?;
+            if n == 0 {
+                return Ok(false);
+            }
+            self.line_no = self.line_no.saturating_add(1);
+            if bytes.last() == Some(&b'\n') {
+                bytes.pop();
+                if bytes.last() == Some(&b'\r') {
+                    bytes.pop();
+                }
+            }
+            match String::from_utf8(bytes) {
+                Ok(s) => self.line = s,
+                Err(e) => {
+                    let valid = e.utf8_error().valid_up_to();
+                    let col = String::from_utf8_lossy(&e.as_bytes()[..valid])
+                        .chars()
+                        .count()
+                        + 1;
+                    return Err(ReadError::new(
+                        self.loc(self.line_no, col as u32),
+                        "invalid UTF-8; expected MOG text",
+                    ));
+                }
+            }
+            split_tokens(&self.line, &mut self.toks);
+            if !self.toks.is_empty() {
+                self.have_line = true;
+                return Ok(true);
+            }
+        }
+    }
+
+    fn eof_error(&self, msg: impl Into<String>) -> ReadError {
+        ReadError::new(self.loc(self.line_no + 1, 1), msg)
+    }
+
+    fn num(&self, i: usize) -> Res<f64> {
+        let t = self.tok(i);
+        parse_number(t).map_err(|m| self.err_at(i, m))
+    }
+
+    fn count_arg(&self, i: usize, what: &str) -> Res<usize> {
+        let t = self.tok(i);
+        if !t.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(self.err_at(
+                i,
+                format!("expected a whole number of {what}, found '{}'", shorten(t)),
+            ));
+        }
+        t.parse::<u32>().map(|n| n as usize).map_err(|_| {
+            self.err_at(
+                i,
+                format!(
+                    "count '{}' too large; expected at most {}",
+                    shorten(t),
+                    u32::MAX
+                ),
+            )
+        })
+    }
+
+    /// The numbers of tokens `from..` of the current line, exactly `n`.
+    fn numbers(&self, kw: &str, from: usize, n: usize, what: &str) -> Res<Vec<f64>> {
+        self.numbers_in(kw, from, self.toks.len(), n, what)
+    }
+
+    /// The numbers of tokens `from..end`, which must be exactly `n`.
+    fn numbers_in(&self, kw: &str, from: usize, end: usize, n: usize, what: &str) -> Res<Vec<f64>> {
+        let have = end - from;
+        if have > n {
+            return Err(self.err_at(
+                from + n,
+                format!(
+                    "unexpected '{}' after '{kw}'; expected {n} numbers ({what})",
+                    shorten(self.tok(from + n))
+                ),
+            ));
+        }
+        let mut v = Vec::with_capacity(n);
+        for i in from..end {
+            v.push(parse_number(self.tok(i)).map_err(|m| self.err_at(i, m))?);
+        }
+        if have < n {
+            return Err(self.err_at(
+                end,
+                format!("expected {n} numbers after '{kw}' ({what}), found {have}"),
+            ));
+        }
+        Ok(v)
+    }
+
+    fn no_more(&self, kw: &str, from: usize) -> Res<()> {
+        if self.toks.len() > from {
+            return Err(self.err_at(
+                from,
+                format!(
+                    "unexpected '{}' after '{kw}'; expected the end of the line",
+                    shorten(self.tok(from))
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// `n` numbers then an optional trailing `capped`.
+    fn numbers_capped(&self, kw: &str, n: usize, what: &str) -> Res<(Vec<f64>, bool)> {
+        let last = self.toks.len() - 1;
+        if last >= 1 && self.tok(last) == "capped" {
+            return Ok((self.numbers_in(kw, 1, last, n, what)?, true));
+        }
+        Ok((self.numbers(kw, 1, n, &format!("{what} [capped]"))?, false))
+    }
+
+    /// Reads `n` vertex lines of `nums` numbers each, for `what` started at `start`.
+    fn vertex_lines(
+        &mut self,
+        n: usize,
+        nums: usize,
+        what: &str,
+        start: &Loc,
+        mut each: impl FnMut(&[f64]),
+    ) -> Res<()> {
+        let mut buf = [0.0f64; 8];
+        for k in 0..n {
+            if !self.fill()? {
+                return Err(self.eof_error(format!(
+                    "file ends inside '{what}' of {}:{}; expected vertex {} of {n}",
+                    start.line,
+                    start.col,
+                    k + 1
+                )));
+            }
+            let have = self.toks.len();
+            for i in 0..have.min(nums) {
+                match parse_number(self.tok(i)) {
+                    Ok(x) => buf[i] = x,
+                    Err(_) if i == 0 => {
+                        return Err(self.err_at(
+                            0,
+                            format!(
+                                "expected vertex {} of {n} of '{what}' at {}:{} ({nums} numbers), found '{}'",
+                                k + 1,
+                                start.line,
+                                start.col,
+                                shorten(self.tok(0))
+                            ),
+                        ))
+                    }
+                    Err(m) => return Err(self.err_at(i, m)),
+                }
+            }
+            if have != nums {
+                return Err(self.err_at(
+                    have.min(nums),
+                    format!(
+                        "expected {nums} numbers for vertex {} of {n} of '{what}', found {have}",
+                        k + 1
+                    ),
+                ));
+            }
+            each(&buf[..nums]);
+            self.have_line = false;
+        }
+        Ok(())
+    }
+
+    fn read_loop(&mut self, n: usize, what: &str, start: &Loc) -> Res<Vec<DVec3>> {
+        let mut pts = Vec::with_capacity(n.min(1 << 12));
+        self.vertex_lines(n, 3, what, start, |v| {
+            pts.push(DVec3::new(v[0], v[1], v[2]))
+        })?;
+        Ok(pts)
+    }
+
+    /// Parses the record starting on the current line.
+    fn record(&mut self) -> Res<Located> {
+        let (s0, _) = self.toks[0];
+        let loc = self.loc(self.line_no, self.col_of(s0));
+        if self.line[s0..].starts_with('#') {
+            let text = self.line[s0 + 1..].to_string();
+            self.have_line = false;
+            return Ok(Located {
+                loc,
+                record: Record::Comment(text),
+            });
+        }
+        let kw = self.tok(0).to_string();
+        let kw = kw.as_str();
+        if kw != "object" {
+            if let Some(i) = (1..self.toks.len()).find(|&i| self.tok(i).starts_with('#')) {
+                return Err(self.err_at(
+                    i,
+                    format!("unexpected '#' after '{kw}'; comments must be on a line of their own"),
+                ));
+            }
+        }
+        let rec = match kw {
+            "units" => {
+                self.need_args(kw, 1, "a unit: m, mm, cm, ft or in")?;
+                let t = self.tok(1);
+                let u = Units::from_token(t)
+                    .ok_or_else(|| self.err_at(1, format!("unknown unit '{}'; expected m, mm, cm, ft or in", shorten(t))))?;
+                Record::Units(u)
+            }
+            "up" => {
+                self.need_args(kw, 1, "an axis: z or y")?;
+                let t = self.tok(1);
+                let a = UpAxis::from_token(t)
+                    .ok_or_else(|| self.err_at(1, format!("unknown up axis '{}'; expected z or y", shorten(t))))?;
+                Record::Up(a)
+            }
+            "north" => Record::North(self.numbers(kw, 1, 1, "degrees")?[0]),
+            "origin" => {
+                let v = self.numbers(kw, 1, 3, "x y z")?;
+                Record::Origin(DVec3::new(v[0], v[1], v[2]))
+            }
+            "material" => {
+                self.need_args(kw, 1, "a material code")?;
+                Record::Material(self.tok(1).to_string())
+            }
+            "object" => {
+                let (_, e) = self.toks[0];
+                Record::Object(self.line[e..].trim_matches([' ', '\t']).to_string())
+            }
+            "matinfo" => self.matinfo()?,
+            "polygon" => {
+                self.need_args(kw, 1, "a vertex count")?;
+                let n = self.count_arg(1, "vertices")?;
+                if n < 3 {
+                    return Err(self.err_at(1, format!("polygon with {n} vertices; expected at least 3")));
+                }
+                self.have_line = false;
+                let outer = self.read_loop(n, "polygon", &loc)?;
+                let mut holes = Vec::new();
+                while self.fill()? && self.tok(0) == "hole" {
+                    let hloc = self.loc(self.line_no, self.col_of(self.toks[0].0));
+                    self.need_args("hole", 1, "a vertex count")?;
+                    let m = self.count_arg(1, "vertices")?;
+                    if m < 3 {
+                        return Err(self.err_at(1, format!("hole with {m} vertices; expected at least 3")));
+                    }
+                    self.have_line = false;
+                    holes.push(self.read_loop(m, "hole", &hloc)?);
+                }
+                return self.finish_record(loc, Record::Polygon(Polygon { outer, holes }));
+            }
+            "hole" => {
+                return Err(self.err_at(0, "'hole' not after a polygon; expected it right after a polygon's vertices or another hole"))
+            }
+            "sphere" => {
+                let v = self.numbers(kw, 1, 4, "cx cy cz r")?;
+                Record::Sphere(Sphere { centre: DVec3::new(v[0], v[1], v[2]), radius: v[3] })
+            }
+            "cylinder" => {
+                let (v, capped) = self.numbers_capped(kw, 7, "x0 y0 z0 x1 y1 z1 r")?;
+                Record::Cylinder(Cylinder {
+                    p0: DVec3::new(v[0], v[1], v[2]),
+                    p1: DVec3::new(v[3], v[4], v[5]),
+                    radius: v[6],
+                    capped,
+                })
+            }
+            "reducer" => {
+                let (v, capped) = self.numbers_capped(kw, 8, "x0 y0 z0 r0 x1 y1 z1 r1")?;
+                Record::Reducer(Reducer {
+                    p0: DVec3::new(v[0], v[1], v[2]),
+                    r0: v[3],
+                    p1: DVec3::new(v[4], v[5], v[6]),
+                    r1: v[7],
+                    capped,
+                })
+            }
+            "torus" => {
+                let (v, capped) = self.numbers_capped(kw, 12, "cx cy cz ax ay az sx sy sz R r sweep")?;
+                Record::Torus(Torus {
+                    centre: DVec3::new(v[0], v[1], v[2]),
+                    axis: DVec3::new(v[3], v[4], v[5]),
+                    start: DVec3::new(v[6], v[7], v[8]),
+                    bend_radius: v[9],
+                    pipe_radius: v[10],
+                    sweep_deg: v[11],
+                    capped,
+                })
+            }
+            "disc" => {
+                let n = if self.toks.len() == 9 { 8 } else { 7 };
+                let v = self.numbers(kw, 1, n, if n == 8 { "cx cy cz nx ny nz r rinner" } else { "cx cy cz nx ny nz r [rinner]" })?;
+                Record::Disc(Disc {
+                    centre: DVec3::new(v[0], v[1], v[2]),
+                    normal: DVec3::new(v[3], v[4], v[5]),
+                    radius: v[6],
+                    inner_radius: if n == 8 { v[7] } else { 0.0 },
+                })
+            }
+            "vertices" => {
+                self.need_args_min(kw, 1, "a vertex count")?;
+                let n = self.count_arg(1, "vertices")?;
+                let (mut normals, mut uv) = (false, false);
+                for i in 2..self.toks.len() {
+                    match self.tok(i) {
+                        "normals" if !normals && !uv => normals = true,
+                        "uv" if !uv => uv = true,
+                        t => {
+                            return Err(self.err_at(
+                                i,
+                                format!("unexpected '{}' after 'vertices {n}'; expected 'normals' then 'uv', each at most once", shorten(t)),
+                            ))
+                        }
+                    }
+                }
+                self.have_line = false;
+                let nums = 3 + if normals { 3 } else { 0 } + if uv { 2 } else { 0 };
+                let cap = n.min(1 << 12);
+                let mut v = Vertices {
+                    positions: Vec::with_capacity(cap),
+                    normals: normals.then(|| Vec::with_capacity(cap)),
+                    uvs: uv.then(|| Vec::with_capacity(cap)),
+                };
+                self.vertex_lines(n, nums, "vertices", &loc, |x| {
+                    v.positions.push(DVec3::new(x[0], x[1], x[2]));
+                    let mut k = 3;
+                    if let Some(ns) = &mut v.normals {
+                        ns.push(DVec3::new(x[3], x[4], x[5]));
+                        k = 6;
+                    }
+                    if let Some(uvs) = &mut v.uvs {
+                        uvs.push([x[k], x[k + 1]]);
+                    }
+                })?;
+                return self.finish_record(loc, Record::Vertices(v));
+            }
+            "face" => {
+                let mut indices = Vec::with_capacity(self.toks.len() - 1);
+                for i in 1..self.toks.len() {
+                    let t = self.tok(i);
+                    if !t.bytes().all(|b| b.is_ascii_digit()) {
+                        return Err(self.err_at(i, format!("expected a vertex index (a whole number >= 0), found '{}'", shorten(t))));
+                    }
+                    let ix = t.parse::<u32>().map_err(|_| self.err_at(i, format!("vertex index '{}' too large", shorten(t))))?;
+                    indices.push(ix);
+                }
+                if indices.len() < 3 {
+                    return Err(self.err_at(
+                        self.toks.len(),
+                        format!("expected at least 3 vertex indices after 'face', found {}", indices.len()),
+                    ));
+                }
+                Record::Face(Face { indices })
+            }
+            "define" => {
+                self.need_args(kw, 1, "a definition name")?;
+                Record::Define(self.tok(1).to_string())
+            }
+            "enddef" => {
+                self.no_more(kw, 1)?;
+                Record::EndDef
+            }
+            "instance" => {
+                if self.toks.len() < 2 {
+                    return Err(self.err_at(1, "expected a definition name and 12 numbers after 'instance'"));
+                }
+                let name = self.tok(1).to_string();
+                let v = self.numbers(kw, 2, 12, "NAME and the 3x4 matrix rows")?;
+                let mut matrix = [0.0; 12];
+                matrix.copy_from_slice(&v);
+                Record::Instance(Instance { name, matrix })
+            }
+            "mog" => return Err(self.err_at(0, "second 'mog' version line; expected it only on line 1 (concatenated streams?)")),
+            other => {
+                return Err(self.err_at(
+                    0,
+                    format!(
+                        "unknown record '{}'; expected one of polygon, sphere, cylinder, reducer, torus, disc, vertices, face, \
+                         material, object, matinfo, define, enddef, instance, units, up, north, origin or a '#' comment",
+                        shorten(other)
+                    ),
+                ))
+            }
+        };
+        self.have_line = false;
+        self.finish_record(loc, rec)
+    }
+
+    /// Exactly one argument token after the keyword.
+    fn need_args(&self, kw: &str, n: usize, what: &str) -> Res<()> {
+        if self.toks.len() < 1 + n {
+            return Err(self.err_at(self.toks.len(), format!("expected {what} after '{kw}'")));
+        }
+        self.no_more(kw, 1 + n)
+    }
+
+    fn matinfo(&self) -> Res<Record> {
+        self.need_args_min("matinfo", 1, "a material code")?;
+        let mut mi = MatInfo {
+            code: self.tok(1).to_string(),
+            ..MatInfo::default()
+        };
+        let mut i = 2;
+        while i < self.toks.len() {
+            let key = self.tok(i);
+            let n = match key {
+                "colour" | "edgecolour" => 3,
+                "metallic" | "roughness" | "specular" | "transmission" => 1,
+                "source" => {
+                    if i + 1 >= self.toks.len() {
+                        return Err(self.err_at(i + 1, "expected a name after 'source'"));
+                    }
+                    if mi.source.is_some() {
+                        return Err(self.err_at(i, "second 'source' in 'matinfo'; expected each key once"));
+                    }
+                    mi.source = Some(self.tok(i + 1).to_string());
+                    i += 2;
+                    continue;
+                }
+                _ => {
+                    return Err(self.err_at(
+                        i,
+                        format!(
+                            "unknown matinfo key '{}'; expected colour, edgecolour, metallic, roughness, specular, transmission or source",
+                            shorten(key)
+                        ),
+                    ))
+                }
+            };
+            let mut v = [0.0; 3];
+            #[allow(clippy::needless_range_loop)] // k is also the count in the message
+            for k in 0..n {
+                if i + 1 + k >= self.toks.len() {
+                    return Err(self.err_at(
+                        i + 1 + k,
+                        format!("expected {n} numbers after '{key}' in 'matinfo', found {k}"),
+                    ));
+                }
+                v[k] = self.num(i + 1 + k)?;
+            }
+            let dup = match key {
+                "colour" => mi.colour.replace(v).is_some(),
+                "edgecolour" => mi.edge_colour.replace(v).is_some(),
+                "metallic" => mi.metallic.replace(v[0]).is_some(),
+                "roughness" => mi.roughness.replace(v[0]).is_some(),
+                "specular" => mi.specular.replace(v[0]).is_some(),
+                _ => mi.transmission.replace(v[0]).is_some(),
+            };
+            if dup {
+                return Err(self.err_at(
+                    i,
+                    format!("second '{key}' in 'matinfo'; expected each key once"),
+                ));
+            }
+            i += 1 + n;
+        }
+        Ok(Record::MatInfo(mi))
+    }
+
+    fn need_args_min(&self, kw: &str, n: usize, what: &str) -> Res<()> {
+        if self.toks.len() < 1 + n {
+            return Err(self.err_at(self.toks.len(), format!("expected {what} after '{kw}'")));
+        }
+        Ok(())
+    }
+
+    fn finish_record(&mut self, loc: Loc, record: Record) -> Res<Located> {
+        record
+            .validate()
+            .map_err(|m| ReadError::new(loc.clone(), m))?;
+        self.grammar
+            .accept(&record)
+            .map_err(|m| ReadError::new(loc.clone(), m))?;
+        Ok(Located { loc, record })
+    }
+
+    fn check_version(&mut self) -> Res<()> {
+        let got = self.fill()?;
+        if !got || self.line_no != 1 {
+            return Err(ReadError::new(
+                self.loc(1, 1),
+                if got || self.line_no > 0 {
+                    "expected 'mog 1' on line 1, found a blank line"
+                } else {
+                    "empty input; expected a MOG stream starting with 'mog 1'"
+                },
+            ));
+        }
+        if self.tok(0) != "mog" {
+            return Err(self.err_at(
+                0,
+                format!(
+                    "not a MOG stream: expected 'mog 1' on line 1, found '{}'",
+                    shorten(self.tok(0))
+                ),
+            ));
+        }
+        if self.toks.len() < 2 {
+            return Err(self.err_at(
+                1,
+                "expected a version after 'mog'; this reader reads 'mog 1'",
+            ));
+        }
+        if self.tok(1) != "1" {
+            return Err(self.err_at(
+                1,
+                format!(
+                    "unsupported MOG version '{}'; this reader reads 'mog 1'",
+                    shorten(self.tok(1))
+                ),
+            ));
+        }
+        self.no_more("mog 1", 2)?;
+        self.have_line = false;
+        Ok(())
+    }
+
+    fn step(&mut self) -> Option<Res<Located>> {
+        if self.state == State::Start {
+            if let Err(e) = self.check_version() {
+                return Some(Err(e));
+            }
+            self.state = State::Body;
+        }
+        match self.fill() {
+            Err(e) => Some(Err(e)),
+            Ok(false) => {
+                self.state = State::Done;
+                match self.grammar.finish() {
+                    Ok(()) => None,
+                    Err(m) => Some(Err(self.eof_error(m))),
+                }
+            }
+            Ok(true) => Some(self.record()),
+        }
+    }
+}
+
+impl<R: BufRead> Iterator for Reader<R> {
+    type Item = Result<Located, ReadError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.state == State::Done {
+            return None;
+        }
+        let r = self.step();
+        if matches!(r, Some(Err(_))) {
+            self.state = State::Done;
+        }
+        r
+    }
+}
+
+/// Splits a line into the byte ranges of its blank-separated tokens.
+fn split_tokens(line: &str, out: &mut Vec<(usize, usize)>) {
+    out.clear();
+    let mut rest = line;
+    while let Ok((r, _)) = space0::<_, ()>(rest) {
+        if r.is_empty() {
+            break;
+        }
+        let Ok((r2, tok)) = take_till1::<_, _, ()>(|c| c == ' ' || c == '\t')(r) else {
+            break;
+        };
+        let start = line.len() - r.len();
+        out.push((start, start + tok.len()));
+        rest = r2;
+    }
+}
+
+/// Parses one number token as the format defines numbers: decimal floating
+/// point, finite. The message names the token and what was expected.
+pub fn parse_number(t: &str) -> Result<f64, String> {
+    // `f64::from_str` accepts exactly the format's decimal grammar plus the
+    // words inf, infinity and nan (which give non-finite values), and it is
+    // correctly rounded; it is also the hot path of every reader, so it does
+    // the recognising. nom's float grammar only classifies the failures.
+    match t.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        Ok(_) if matches!(recognize_float::<_, ()>(t), Ok(("", _))) => Err(format!(
+            "number '{}' overflows f64; expected a finite number",
+            shorten(t)
+        )),
+        Ok(_) => Err(format!(
+            "'{}' is not allowed; expected a finite number",
+            shorten(t)
+        )),
+        Err(_) => Err(format!("expected a number, found '{}'", shorten(t))),
+    }
+}
+
+/// Keeps messages readable when the offending token is huge (random bytes).
+fn shorten(t: &str) -> String {
+    if t.chars().count() <= 40 {
+        t.to_string()
+    } else {
+        let s: String = t.chars().take(37).collect();
+        format!("{s}...")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn read(text: &str) -> Result<Vec<Record>, String> {
+        Reader::new(text.as_bytes(), "t.mog")
+            .map(|r| r.map(|l| l.record).map_err(|e| e.to_string()))
+            .collect()
+    }
+
+    #[test]
+    fn numbers_follow_the_format() {
+        assert_eq!(parse_number("1"), Ok(1.0));
+        assert_eq!(parse_number("-0.5"), Ok(-0.5));
+        assert_eq!(parse_number("2.5E+07"), Ok(2.5e7));
+        assert!(parse_number("nan").unwrap_err().contains("finite"));
+        assert!(parse_number("-inf").unwrap_err().contains("finite"));
+        assert!(parse_number("1e400").unwrap_err().contains("overflows"));
+        assert!(parse_number("1,5")
+            .unwrap_err()
+            .contains("expected a number"));
+        assert!(parse_number("0x10").is_err());
+    }
+
+    #[test]
+    fn version_line_is_checked_at_1_1() {
+        assert_eq!(
+            read("").unwrap_err(),
+            "t.mog:1:1: empty input; expected a MOG stream starting with 'mog 1'"
+        );
+        assert_eq!(
+            read("void plastic red\n").unwrap_err(),
+            "t.mog:1:1: not a MOG stream: expected 'mog 1' on line 1, found 'void'"
+        );
+        assert_eq!(
+            read("mog 2\n").unwrap_err(),
+            "t.mog:1:5: unsupported MOG version '2'; this reader reads 'mog 1'"
+        );
+        assert_eq!(
+            read("\nmog 1\n").unwrap_err(),
+            "t.mog:1:1: expected 'mog 1' on line 1, found a blank line"
+        );
+    }
+
+    #[test]
+    fn polygon_with_holes_and_trailing_records() {
+        let r = read("mog 1\npolygon 3\n0 0 0\n1 0 0\n0 1 0\nhole 3\n 0.1 0.1 0\n0.1 0.2 0\n0.2 0.1 0\nsphere 0 0 0 1\n").unwrap();
+        assert_eq!(r.len(), 2);
+        match &r[0] {
+            Record::Polygon(p) => {
+                assert_eq!(p.outer.len(), 3);
+                assert_eq!(p.holes.len(), 1);
+                assert_eq!(p.holes[0][0], DVec3::new(0.1, 0.1, 0.0));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn errors_are_located_and_say_what_was_expected() {
+        let e = |t: &str| read(&format!("mog 1\n{t}")).unwrap_err();
+        assert_eq!(
+            e("sphere 0 0 1\n"),
+            "t.mog:2:13: expected 4 numbers after 'sphere' (cx cy cz r), found 3"
+        );
+        assert_eq!(
+            e("sphere 0 0 x 1\n"),
+            "t.mog:2:12: expected a number, found 'x'"
+        );
+        assert_eq!(
+            e("sphere 0 0 nan 1\n"),
+            "t.mog:2:12: 'nan' is not allowed; expected a finite number"
+        );
+        assert_eq!(
+            e("sphere 0 0 0 1 # c\n"),
+            "t.mog:2:16: unexpected '#' after 'sphere'; comments must be on a line of their own"
+        );
+        assert_eq!(
+            e("polygon 3\n0 0 0\n1 0 0\n"),
+            "t.mog:5:1: file ends inside 'polygon' of 2:1; expected vertex 3 of 3"
+        );
+        assert_eq!(
+            e("polygon 3\n0 0 0\n1 0\n"),
+            "t.mog:4:4: expected 3 numbers for vertex 2 of 3 of 'polygon', found 2"
+        );
+        assert_eq!(
+            e("polygon 0\n"),
+            "t.mog:2:9: polygon with 0 vertices; expected at least 3"
+        );
+        assert_eq!(
+            e("polygon 4\n0 0 0\n1 0 0\n1 1 0\nsphere 0 0 0 1\n"),
+            "t.mog:6:1: expected vertex 4 of 4 of 'polygon' at 2:1 (3 numbers), found 'sphere'"
+        );
+        assert_eq!(e("bogus 1\n"), read("mog 1\nbogus 1\n").unwrap_err());
+        assert!(e("bogus 1\n").starts_with("t.mog:2:1: unknown record 'bogus'"));
+        assert_eq!(
+            e("face 0 1 2\n"),
+            "t.mog:2:1: 'face' without a 'vertices' table before it"
+        );
+        assert_eq!(
+            e("vertices 3\n0 0 0\n1 0 0\n0 1 0\nface 0 1 3\n"),
+            "t.mog:6:1: face index '3' out of range; the vertex table has 3 vertices (0..2)"
+        );
+        assert_eq!(e("sphere 0 0 0 1\nunits mm\n"), "t.mog:3:1: header directive 'units' after the first context or geometry record; expected header directives before any other record");
+        assert_eq!(e("instance a 1 0 0 0 0 1 0 0 0 0 1 0\n"), "t.mog:2:1: instance of unknown definition 'a'; expected a 'define a' ... 'enddef' before it");
+        assert_eq!(
+            e("define a\nsphere 0 0 0 1\n"),
+            "t.mog:4:1: definition 'a' not closed; expected 'enddef' before the end"
+        );
+        assert_eq!(
+            e("sphere 0 0 0 -1\n"),
+            "t.mog:2:1: negative radius '-1' in 'sphere'; expected a radius >= 0"
+        );
+        assert_eq!(
+            e("units km\n"),
+            "t.mog:2:7: unknown unit 'km'; expected m, mm, cm, ft or in"
+        );
+    }
+
+    #[test]
+    fn stops_after_the_first_error() {
+        let mut r = Reader::new("mog 1\nbogus\nsphere 0 0 0 1\n".as_bytes(), "t.mog");
+        assert!(r.next().unwrap().is_err());
+        assert!(r.next().is_none());
+    }
+
+    #[test]
+    fn object_takes_the_rest_of_the_line_and_comments_are_kept() {
+        let r = read("mog 1\n#  two spaces\r\nobject  Part #3 of 4 \n").unwrap();
+        assert_eq!(r[0], Record::Comment("  two spaces".into()));
+        assert_eq!(r[1], Record::Object("Part #3 of 4".into()));
+    }
+}

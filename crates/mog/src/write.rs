@@ -1,0 +1,329 @@
+//! The MOG writer. It prints every number as the shortest text that reads
+//! back to the same f64 ([`fmt_f64`]) and refuses, with an
+//! `InvalidInput` error, any record or sequence the reader would refuse, so
+//! a written stream always reads back to the same records.
+
+use crate::grammar::Grammar;
+use crate::record::*;
+use glam::DVec3;
+use std::fmt::Write as _;
+use std::io::{self, Write};
+
+/// The shortest decimal text that reads back to exactly `x`: plain notation
+/// for 1e-5 <= |x| < 1e16 (and 0), else exponent form (`1e300`, `2.5e-7`).
+/// Non-finite values have no MOG text; callers must not pass them (the
+/// [`Writer`] checks).
+pub fn fmt_f64(x: f64) -> String {
+    let mut s = String::new();
+    push_f64(&mut s, x);
+    s
+}
+
+/// [`fmt_f64`] appended to a string, without allocating.
+pub fn push_f64(s: &mut String, x: f64) {
+    let a = x.abs();
+    if a == 0.0 || (1e-5..1e16).contains(&a) {
+        let _ = write!(s, "{x}");
+    } else {
+        let _ = write!(s, "{x:e}");
+    }
+}
+
+/// Writes records as MOG text.
+///
+/// ```
+/// use mog::{Record, Sphere};
+/// let mut w = mog::write::Writer::new(Vec::new(), "# my exporter v1").unwrap();
+/// w.write(&Record::Material("00001".into())).unwrap();
+/// w.write(&Record::Sphere(Sphere { centre: glam::DVec3::new(0.0, 0.0, 1.5), radius: 0.25 })).unwrap();
+/// let text = String::from_utf8(w.into_inner()).unwrap();
+/// assert_eq!(text, "mog 1\n# my exporter v1\nmaterial 00001\nsphere 0 0 1.5 0.25\n");
+/// ```
+pub struct Writer<W: Write> {
+    out: W,
+    grammar: Grammar,
+    buf: String,
+}
+
+fn invalid(msg: String) -> io::Error {
+    io::Error::new(io::ErrorKind::InvalidInput, msg)
+}
+
+impl<W: Write> Writer<W> {
+    /// Starts a stream: writes `mog 1` and the provenance line, which must be
+    /// a full `# ...` comment line (e.g. from `cliutil::provenance_line`).
+    pub fn new(mut out: W, provenance: &str) -> io::Result<Writer<W>> {
+        let text = provenance.strip_prefix('#').ok_or_else(|| {
+            invalid(format!(
+                "provenance line {provenance:?} does not start with '#'"
+            ))
+        })?;
+        Record::Comment(text.to_string())
+            .validate()
+            .map_err(invalid)?;
+        out.write_all(b"mog 1\n")?;
+        out.write_all(provenance.as_bytes())?;
+        out.write_all(b"\n")?;
+        Ok(Writer {
+            out,
+            grammar: Grammar::default(),
+            buf: String::with_capacity(256),
+        })
+    }
+
+    /// Writes one record; an invalid record or one out of place (a header
+    /// directive after geometry, a face outside its vertex table, ...) is an
+    /// `InvalidInput` error and nothing is written.
+    pub fn write(&mut self, rec: &Record) -> io::Result<()> {
+        rec.validate().map_err(invalid)?;
+        self.grammar.accept(rec).map_err(invalid)?;
+        self.buf.clear();
+        format_record(&mut self.buf, rec);
+        self.out.write_all(self.buf.as_bytes())
+    }
+
+    /// Checks the stream is complete (no open `define`) and flushes.
+    pub fn finish(&mut self) -> io::Result<()> {
+        self.grammar.finish().map_err(invalid)?;
+        self.out.flush()
+    }
+
+    /// The underlying output (not flushed: call [`Writer::finish`] first to
+    /// check the stream is complete).
+    pub fn into_inner(self) -> W {
+        self.out
+    }
+
+    /// The underlying output, e.g. to write raw text.
+    pub fn get_mut(&mut self) -> &mut W {
+        &mut self.out
+    }
+}
+
+fn nums(s: &mut String, xs: &[f64]) {
+    for &x in xs {
+        s.push(' ');
+        push_f64(s, x);
+    }
+}
+
+fn v3(s: &mut String, v: DVec3) {
+    nums(s, &[v.x, v.y, v.z]);
+}
+
+fn vertex_line(s: &mut String, v: DVec3) {
+    push_f64(s, v.x);
+    s.push(' ');
+    push_f64(s, v.y);
+    s.push(' ');
+    push_f64(s, v.z);
+}
+
+fn capped(s: &mut String, c: bool) {
+    if c {
+        s.push_str(" capped");
+    }
+}
+
+/// Appends the text of one record (with its final newline) to `s`. No
+/// checks: use [`Writer`] unless the record is known valid.
+pub fn format_record(s: &mut String, rec: &Record) {
+    match rec {
+        Record::Comment(t) => {
+            s.push('#');
+            s.push_str(t);
+        }
+        Record::Units(u) => {
+            s.push_str("units ");
+            s.push_str(u.token());
+        }
+        Record::Up(a) => {
+            s.push_str("up ");
+            s.push_str(a.token());
+        }
+        Record::North(d) => {
+            s.push_str("north");
+            nums(s, &[*d]);
+        }
+        Record::Origin(o) => {
+            s.push_str("origin");
+            v3(s, *o);
+        }
+        Record::Material(m) => {
+            s.push_str("material ");
+            s.push_str(m);
+        }
+        Record::Object(o) => {
+            s.push_str("object");
+            if !o.is_empty() {
+                s.push(' ');
+                s.push_str(o);
+            }
+        }
+        Record::MatInfo(mi) => {
+            s.push_str("matinfo ");
+            s.push_str(&mi.code);
+            if let Some(c) = mi.colour {
+                s.push_str(" colour");
+                nums(s, &c);
+            }
+            if let Some(c) = mi.edge_colour {
+                s.push_str(" edgecolour");
+                nums(s, &c);
+            }
+            for (k, v) in [
+                ("metallic", mi.metallic),
+                ("roughness", mi.roughness),
+                ("specular", mi.specular),
+                ("transmission", mi.transmission),
+            ] {
+                if let Some(v) = v {
+                    s.push(' ');
+                    s.push_str(k);
+                    nums(s, &[v]);
+                }
+            }
+            if let Some(src) = &mi.source {
+                s.push_str(" source ");
+                s.push_str(src);
+            }
+        }
+        Record::Polygon(p) => {
+            let _ = write!(s, "polygon {}", p.outer.len());
+            for &v in &p.outer {
+                s.push('\n');
+                vertex_line(s, v);
+            }
+            for h in &p.holes {
+                let _ = write!(s, "\nhole {}", h.len());
+                for &v in h {
+                    s.push('\n');
+                    vertex_line(s, v);
+                }
+            }
+        }
+        Record::Sphere(sp) => {
+            s.push_str("sphere");
+            v3(s, sp.centre);
+            nums(s, &[sp.radius]);
+        }
+        Record::Cylinder(c) => {
+            s.push_str("cylinder");
+            v3(s, c.p0);
+            v3(s, c.p1);
+            nums(s, &[c.radius]);
+            capped(s, c.capped);
+        }
+        Record::Reducer(r) => {
+            s.push_str("reducer");
+            v3(s, r.p0);
+            nums(s, &[r.r0]);
+            v3(s, r.p1);
+            nums(s, &[r.r1]);
+            capped(s, r.capped);
+        }
+        Record::Torus(t) => {
+            s.push_str("torus");
+            v3(s, t.centre);
+            v3(s, t.axis);
+            v3(s, t.start);
+            nums(s, &[t.bend_radius, t.pipe_radius, t.sweep_deg]);
+            capped(s, t.capped);
+        }
+        Record::Disc(d) => {
+            s.push_str("disc");
+            v3(s, d.centre);
+            v3(s, d.normal);
+            nums(s, &[d.radius]);
+            if d.inner_radius != 0.0 {
+                nums(s, &[d.inner_radius]);
+            }
+        }
+        Record::Vertices(v) => {
+            let _ = write!(s, "vertices {}", v.positions.len());
+            if v.normals.is_some() {
+                s.push_str(" normals");
+            }
+            if v.uvs.is_some() {
+                s.push_str(" uv");
+            }
+            for (i, &p) in v.positions.iter().enumerate() {
+                s.push('\n');
+                vertex_line(s, p);
+                if let Some(n) = &v.normals {
+                    v3(s, n[i]);
+                }
+                if let Some(uv) = &v.uvs {
+                    nums(s, &uv[i]);
+                }
+            }
+        }
+        Record::Face(f) => {
+            s.push_str("face");
+            for i in &f.indices {
+                let _ = write!(s, " {i}");
+            }
+        }
+        Record::Define(n) => {
+            s.push_str("define ");
+            s.push_str(n);
+        }
+        Record::EndDef => s.push_str("enddef"),
+        Record::Instance(i) => {
+            s.push_str("instance ");
+            s.push_str(&i.name);
+            nums(s, &i.matrix);
+        }
+    }
+    s.push('\n');
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_shortest_round_trip() {
+        for (x, t) in [
+            (0.0, "0"),
+            (-0.0, "-0"),
+            (1.0, "1"),
+            (0.1, "0.1"),
+            (1e-5, "0.00001"),
+            (9.99e-6, "9.99e-6"),
+            (1e16, "1e16"),
+            (9999999999999998.0, "9999999999999998"),
+            (1e300, "1e300"),
+            (1e-300, "1e-300"),
+            (6378137.123, "6378137.123"),
+        ] {
+            assert_eq!(fmt_f64(x), t);
+            assert_eq!(t.parse::<f64>().unwrap().to_bits(), x.to_bits());
+        }
+    }
+
+    #[test]
+    fn refuses_what_the_reader_would_refuse() {
+        let mut w = Writer::new(Vec::new(), "# t").unwrap();
+        let s = |r| {
+            Record::Sphere(Sphere {
+                centre: DVec3::ZERO,
+                radius: r,
+            })
+        };
+        assert!(w.write(&s(f64::NAN)).is_err());
+        assert!(w
+            .write(&Record::Face(Face {
+                indices: vec![0, 1, 2]
+            }))
+            .is_err());
+        w.write(&s(1.0)).unwrap();
+        assert!(w.write(&Record::Units(Units::Millimetre)).is_err());
+        assert!(w.write(&Record::Material("a b".into())).is_err());
+        assert_eq!(
+            String::from_utf8(w.into_inner()).unwrap(),
+            "mog 1\n# t\nsphere 0 0 0 1\n"
+        );
+        assert!(Writer::new(Vec::new(), "no hash").is_err());
+    }
+}

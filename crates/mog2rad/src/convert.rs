@@ -1,0 +1,1313 @@
+//! The conversion: MOG records in, Radiance primitives out, one record at a
+//! time.
+//!
+//! Shape: [`Converter`] holds the run's state (output frame, running number,
+//! material table, definitions, counts) and is fed located records in
+//! order. Surfaces are written as they arrive, so a mesh of any size passes
+//! through in the memory of its vertex table. Definitions are the one thing
+//! kept: their records are needed again at every instance that must be
+//! expanded. Every number written is in the *output frame* (metres and
+//! Radiance's +Z up unless told to keep the input's), reached by one
+//! similarity transform `F` applied here and nowhere else.
+
+use crate::materials::{Materials, Opacity};
+use crate::radout::{PrimCounts, RadWriter};
+use crate::torus::{self, Segmentation};
+use glam::{DMat3, DMat4, DVec3};
+use mog::{Face, Instance, Loc, Located, Polygon, Record, Units, UpAxis};
+use std::collections::{BTreeMap, BTreeSet};
+use std::fmt::Write as _;
+use std::fs::File;
+use std::io::{self, BufWriter, Write};
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// Radiance's `FTINY` (double-precision build): radii and lengths at or
+/// below it make Radiance refuse or misread a primitive.
+pub const FTINY: f64 = 1e-6;
+
+/// Largest output coordinate Radiance handles without losing millimetres.
+const FAR: f64 = 1e6;
+
+/// What the output's coordinates are.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum UnitsMode {
+    /// Metres (the MOG header's units converted once, here).
+    #[default]
+    Metres,
+    /// As in the input.
+    Keep,
+}
+
+/// Which way is up in the output.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum UpMode {
+    /// Radiance's +Z up: a `up y` stream is turned, (x, y, z) -> (x, -z, y).
+    #[default]
+    Z,
+    /// As in the input.
+    Keep,
+}
+
+/// Where definition files go when instances are placed with `!xform`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DefsDir {
+    /// Directory the definition files are written into.
+    pub dir: PathBuf,
+    /// The same directory as the `!xform` lines name it (oconv runs the
+    /// commands from its own working directory).
+    pub reference: String,
+}
+
+/// Conversion options.
+#[derive(Debug, Clone, Default)]
+pub struct Options {
+    pub units: UnitsMode,
+    pub up: UpMode,
+    /// Put before every material code to make the modifier name.
+    pub prefix: String,
+    pub torus: Segmentation,
+    /// The `-M` material table; `None` assumes every material opaque.
+    pub materials: Option<Materials>,
+    /// The `-M` file name, for the header.
+    pub materials_name: String,
+    /// Place instances with `!xform` of per-definition files here; `None`
+    /// expands every instance.
+    pub defs: Option<DefsDir>,
+}
+
+/// A conversion failure.
+#[derive(Debug)]
+pub enum Error {
+    /// Bad input: the message carries `file:line:col: ` itself.
+    Input(String),
+    /// Writing failed (a broken pipe among them).
+    Io(io::Error),
+}
+
+impl std::fmt::Display for Error {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Error::Input(m) => f.write_str(m),
+            Error::Io(e) => write!(f, "{e}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+impl From<io::Error> for Error {
+    fn from(e: io::Error) -> Self {
+        Error::Io(e)
+    }
+}
+
+fn at(loc: &Loc, msg: impl std::fmt::Display) -> Error {
+    Error::Input(format!("{loc}: {msg}"))
+}
+
+/// What a run did, for the header and the caller.
+#[derive(Debug, Clone, Default)]
+pub struct Report {
+    /// Input units and up axis as read.
+    pub input_units: Units,
+    pub input_up: UpAxis,
+    pub north: f64,
+    pub origin: DVec3,
+    /// The length scale applied: output = scale * input (1 with `--units keep`).
+    pub scale: f64,
+    /// MOG surface records converted, by kind name (`polygons`, `tori`, ...).
+    pub records: BTreeMap<&'static str, usize>,
+    /// Records dropped, by reason.
+    pub dropped: BTreeMap<String, usize>,
+    /// Primitives written into the main output (definition files not included).
+    pub prims: PrimCounts,
+    /// Primitives written into definition files.
+    pub def_prims: PrimCounts,
+    /// Polygons Radiance would call non-planar, split into triangles.
+    pub split: usize,
+    /// Faces with holes written as one keyhole polygon.
+    pub keyholed: usize,
+    /// Tori written as worms, and their total number of segments.
+    pub worms: usize,
+    pub worm_segments: usize,
+    /// Tori written as faceted surfaces, and their total number of facets.
+    pub faceted: usize,
+    pub facets: usize,
+    /// Largest deviation from a true torus reached (output units).
+    pub max_deviation: f64,
+    /// Instances placed with `!xform`, and expanded (with the reasons).
+    pub placed: usize,
+    pub expanded: BTreeMap<String, usize>,
+    /// Definition files written, by definition name.
+    pub def_files: BTreeMap<String, String>,
+    /// Material codes used by written surfaces.
+    pub used: BTreeSet<String>,
+    /// Codes of the `-M` table that no surface used.
+    pub unused: Vec<String>,
+    /// Non-opaque codes used (given `-M`), with their Radiance types.
+    pub non_opaque: BTreeMap<String, String>,
+    /// The largest output coordinate magnitude.
+    pub max_coord: f64,
+}
+
+/// The context records in force for the records that follow.
+#[derive(Debug, Clone)]
+struct Scope {
+    /// The modifier surfaces get (prefix + code, or an inherit alias).
+    modifier: Arc<str>,
+    /// The material code, `None` while inherited inside a definition file.
+    code: Option<Arc<str>>,
+    opaque: bool,
+    material_set: bool,
+    object: Arc<str>,
+    /// `object` made safe for identifiers ([`safe_name`]).
+    safe: Arc<str>,
+    vertices: Option<Arc<Vec<DVec3>>>,
+}
+
+/// A definition file written: how `!xform` lines name it, whether its
+/// surfaces use the inherit alias, and whether tori among them do (their
+/// form depends on the instance's material).
+#[derive(Debug, Clone)]
+struct DefFile {
+    /// As the main scene names it (`DIR/NAME.rad`).
+    reference: String,
+    /// As another definition file names it (`NAME.rad`).
+    file_name: String,
+    uses_inherit: bool,
+    inherited_tori: bool,
+}
+
+/// The converter. Feed it records with [`Converter::record`], then call
+/// [`Converter::finish`].
+pub struct Converter<'a, W: Write> {
+    st: State<'a>,
+    out: RadWriter<W>,
+}
+
+/// Everything but the main writer, so that surfaces can be written to the
+/// main output or a definition file by the same code.
+struct State<'a> {
+    opts: &'a Options,
+    warn: &'a mut dyn FnMut(&str, &str) -> Result<(), String>,
+    /// Output frame: output = f * input (a similarity, no translation).
+    f: DMat3,
+    f_scale: f64,
+    f_identity: bool,
+    next_id: usize,
+    report: Report,
+    /// The top-level scope (lent out while a record is handled).
+    scope: Option<Scope>,
+    /// The definition being read: name, where, and its records.
+    capturing: Option<(String, Loc, Vec<Located>)>,
+    defs: BTreeMap<String, Arc<Vec<Located>>>,
+    written: BTreeMap<String, DefFile>,
+    /// Set while writing a definition file: a surface used the inherit
+    /// alias / a torus did.
+    inherit_used: bool,
+    inherit_tori: bool,
+    /// True while writing a definition file: xform runs the commands of a
+    /// file from that file's own directory, so references there are bare.
+    in_def_file: bool,
+    last_used: Option<Arc<str>>,
+    /// Text of the current vertex table's points, made once per vertex.
+    vtext: VertexText,
+    leading_comments: Vec<String>,
+    seen_body: bool,
+    /// Reused buffers.
+    pts: Vec<DVec3>,
+    idbuf: Vec<u8>,
+}
+
+/// Makes a MOG object name safe as part of a Radiance identifier: ASCII
+/// letters, digits, `_`, `-` and `/` stay, anything else (white space, `.`,
+/// quotes, non-ASCII) becomes `_`. No `.` survives, so the `.N` running
+/// number that follows keeps every identifier unique.
+pub fn safe_name(object: &str) -> String {
+    if object.is_empty() {
+        return "mog".to_string();
+    }
+    object
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() || matches!(c, '_' | '-' | '/') {
+                c
+            } else {
+                '_'
+            }
+        })
+        .collect()
+}
+
+fn inherit_alias(def: &str) -> String {
+    format!("mog2rad:inherit:{}", safe_name(def))
+}
+
+/// A similarity transform's parts: uniform scale and rotation (det > 0),
+/// when `l` is one to 1e-9.
+pub fn similarity(l: &DMat3) -> Option<(f64, DMat3)> {
+    let det = l.determinant();
+    // NaN fails `det > 0.0` too.
+    if det.is_nan() || det <= 0.0 || !det.is_finite() {
+        return None;
+    }
+    let s = det.cbrt();
+    let q = *l * (1.0 / s);
+    let e = q.transpose() * q - DMat3::IDENTITY;
+    let worst = e.to_cols_array().iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    (worst <= 1e-9).then_some((s, q))
+}
+
+/// Euler angles (degrees) with q = Rz(c) Ry(b) Rx(a), xform's `-rx a -ry b -rz c`.
+pub fn euler_xyz(q: &DMat3) -> (f64, f64, f64) {
+    // glam is column-major: q.col(j)[i] is row i, column j.
+    let r = |i: usize, j: usize| q.col(j)[i];
+    let sb = (-r(2, 0)).clamp(-1.0, 1.0);
+    let b = sb.asin();
+    let (a, c) = if sb.abs() < 1.0 - 1e-12 {
+        (r(2, 1).atan2(r(2, 2)), r(1, 0).atan2(r(0, 0)))
+    } else {
+        // Gimbal lock: only a - c (or a + c) is defined; put it all in c.
+        (0.0, (-r(0, 1)).atan2(r(1, 1)))
+    };
+    (a.to_degrees(), b.to_degrees(), c.to_degrees())
+}
+
+/// The `xform` options for a similarity `p' = s q p + t`.
+pub fn xform_args(s: f64, q: &DMat3, t: DVec3) -> String {
+    use crate::num::fmt_f64;
+    let (a, b, c) = euler_xyz(q);
+    let mut o = String::new();
+    for (flag, ang) in [("-rx", a), ("-ry", b), ("-rz", c)] {
+        if ang != 0.0 {
+            let _ = write!(o, " {flag} {}", fmt_f64(ang));
+        }
+    }
+    if s != 1.0 {
+        let _ = write!(o, " -s {}", fmt_f64(s));
+    }
+    if t != DVec3::ZERO {
+        let _ = write!(o, " -t {} {} {}", fmt_f64(t.x), fmt_f64(t.y), fmt_f64(t.z));
+    }
+    o
+}
+
+impl<'a, W: Write> Converter<'a, W> {
+    /// A converter writing primitives to `out`; `warn(kind, message)` is
+    /// called for every lossy-but-legal record and may stop the run (it
+    /// returns the error message, e.g. under `--strict`).
+    pub fn new(
+        opts: &'a Options,
+        out: W,
+        warn: &'a mut dyn FnMut(&str, &str) -> Result<(), String>,
+    ) -> Converter<'a, W> {
+        let mut st = State {
+            opts,
+            warn,
+            f: DMat3::IDENTITY,
+            f_scale: 1.0,
+            f_identity: true,
+            next_id: 0,
+            report: Report {
+                scale: 1.0,
+                ..Report::default()
+            },
+            scope: None,
+            capturing: None,
+            defs: BTreeMap::new(),
+            written: BTreeMap::new(),
+            inherit_used: false,
+            inherit_tori: false,
+            in_def_file: false,
+            last_used: None,
+            vtext: VertexText::default(),
+            leading_comments: Vec::new(),
+            seen_body: false,
+            pts: Vec::new(),
+            idbuf: Vec::new(),
+        };
+        let mut top = st.material_scope(
+            mog::context::DEFAULT_MATERIAL,
+            Arc::from(""),
+            Arc::from("mog"),
+            None,
+        );
+        // Inside a definition, surfaces before a `material` inherit; at top level `default` holds.
+        top.material_set = false;
+        st.scope = Some(top);
+        st.update_frame();
+        Converter {
+            st,
+            out: RadWriter::new(out),
+        }
+    }
+
+    /// The `#` lines that came before any other record (upstream provenance).
+    pub fn leading_comments(&self) -> &[String] {
+        &self.st.leading_comments
+    }
+
+    /// Handles one record of the stream, in order.
+    pub fn record(&mut self, rec: &Located) -> Result<(), Error> {
+        let st = &mut self.st;
+        let loc = &rec.loc;
+        if let Some((_, _, body)) = &mut st.capturing {
+            if let Record::EndDef = rec.record {
+                let (name, _, body) = st.capturing.take().expect("capturing");
+                st.defs.insert(name, Arc::new(body));
+            } else {
+                body.push(rec.clone());
+            }
+            return Ok(());
+        }
+        match &rec.record {
+            Record::Comment(text) => {
+                if st.seen_body {
+                    self.out.line(&format!("#{text}"))?;
+                } else {
+                    st.leading_comments.push(format!("#{text}"));
+                }
+                return Ok(());
+            }
+            Record::Units(u) => {
+                st.report.input_units = *u;
+                st.update_frame();
+            }
+            Record::Up(a) => {
+                st.report.input_up = *a;
+                st.update_frame();
+            }
+            Record::North(n) => st.report.north = *n,
+            Record::Origin(o) => st.report.origin = *o,
+            Record::Define(name) => {
+                if st.defs.contains_key(name) {
+                    return Err(at(
+                        loc,
+                        format_args!(
+                            "definition '{name}' defined twice; expected one 'define' per name"
+                        ),
+                    ));
+                }
+                st.capturing = Some((name.clone(), loc.clone(), Vec::new()));
+            }
+            Record::EndDef => return Err(at(loc, "'enddef' without 'define'")),
+            _ => {
+                // Lend the scope out rather than clone it per record.
+                let mut scope = st.scope.take().expect("scope is back after every record");
+                let r = st.body(&mut scope, rec, None, &mut self.out);
+                st.scope = Some(scope);
+                r?;
+            }
+        }
+        st.seen_body = true;
+        Ok(())
+    }
+
+    /// Ends the run: checks the material table and returns the report and the sink.
+    pub fn finish(self) -> Result<(Report, W), Error> {
+        let Converter { st, out } = self;
+        let report = st.finish(out.counts)?;
+        Ok((report, out.into_inner()?))
+    }
+}
+
+impl<'a> State<'a> {
+    fn material_scope(
+        &self,
+        code: &str,
+        object: Arc<str>,
+        safe: Arc<str>,
+        vertices: Option<Arc<Vec<DVec3>>>,
+    ) -> Scope {
+        let opaque = match &self.opts.materials {
+            Some(m) => !matches!(m.opacity(code), Ok(Opacity::NonOpaque(_))),
+            None => true,
+        };
+        Scope {
+            modifier: Arc::from(format!("{}{}", self.opts.prefix, code)),
+            code: Some(Arc::from(code)),
+            opaque,
+            material_set: true,
+            object,
+            safe,
+            vertices,
+        }
+    }
+
+    fn update_frame(&mut self) {
+        let k = match self.opts.units {
+            UnitsMode::Metres => self.report.input_units.metres(),
+            UnitsMode::Keep => 1.0,
+        };
+        let turn = match (self.opts.up, self.report.input_up) {
+            (UpMode::Z, UpAxis::Y) => DMat3::from_cols(DVec3::X, DVec3::Z, -DVec3::Y),
+            _ => DMat3::IDENTITY,
+        };
+        self.f = turn * k;
+        self.f_scale = k;
+        self.f_identity = self.f == DMat3::IDENTITY;
+        self.report.scale = k;
+    }
+
+    #[inline]
+    fn map(&mut self, p: DVec3) -> DVec3 {
+        let q = if self.f_identity { p } else { self.f * p };
+        let m = q.abs().max_element();
+        if m > self.report.max_coord {
+            self.report.max_coord = m;
+        }
+        q
+    }
+
+    fn warn(&mut self, loc: &Loc, kind: &str, msg: impl std::fmt::Display) -> Result<(), Error> {
+        (self.warn)(kind, &format!("{loc}: {msg}")).map_err(Error::Input)
+    }
+
+    fn drop_rec(
+        &mut self,
+        loc: &Loc,
+        reason: &str,
+        msg: impl std::fmt::Display,
+    ) -> Result<(), Error> {
+        *self.report.dropped.entry(reason.to_string()).or_insert(0) += 1;
+        self.warn(loc, reason, format_args!("{msg}; dropped"))
+    }
+
+    /// Builds `SAFE.N` into `idbuf`, N the next running number.
+    fn new_id(&mut self, safe: &str) {
+        self.next_id += 1;
+        self.idbuf.clear();
+        self.idbuf.extend_from_slice(safe.as_bytes());
+        self.idbuf.push(b'.');
+        crate::num::push_usize(&mut self.idbuf, self.next_id);
+    }
+
+    /// The current identifier with `.suffix`.
+    fn id_with(&self, suffix: &str) -> Vec<u8> {
+        let mut v = Vec::with_capacity(self.idbuf.len() + 1 + suffix.len());
+        v.extend_from_slice(&self.idbuf);
+        v.push(b'.');
+        v.extend_from_slice(suffix.as_bytes());
+        v
+    }
+
+    fn note_use(&mut self, scope: &Scope) {
+        match &scope.code {
+            None => self.inherit_used = true,
+            Some(code) => {
+                // Most records share the code of the one before: skip the set.
+                if self
+                    .last_used
+                    .as_ref()
+                    .is_some_and(|l| Arc::ptr_eq(l, code))
+                {
+                    return;
+                }
+                self.last_used = Some(code.clone());
+                if !self.report.used.contains(&**code) {
+                    self.report.used.insert(code.to_string());
+                    if let Some(m) = &self.opts.materials {
+                        if let Ok(Opacity::NonOpaque(t)) = m.opacity(code) {
+                            self.report.non_opaque.insert(code.to_string(), t);
+                        }
+                    }
+                }
+            }
+        }
+    }
+
+    /// A context, surface or instance record. `m` is the instance transform
+    /// to apply first (input coordinates) when expanding an instance.
+    fn body<V: Write>(
+        &mut self,
+        scope: &mut Scope,
+        rec: &Located,
+        m: Option<&DMat4>,
+        out: &mut RadWriter<V>,
+    ) -> Result<(), Error> {
+        let loc = &rec.loc;
+        match &rec.record {
+            Record::Material(code) => {
+                *scope = self.material_scope(
+                    code,
+                    scope.object.clone(),
+                    scope.safe.clone(),
+                    scope.vertices.clone(),
+                );
+            }
+            Record::Object(o) => {
+                scope.object = Arc::from(o.as_str());
+                scope.safe = Arc::from(safe_name(o));
+            }
+            Record::MatInfo(_) | Record::Comment(_) => {}
+            Record::Vertices(v) => scope.vertices = Some(Arc::new(v.positions.clone())),
+            Record::Instance(inst) => {
+                *self.report.records.entry("instances").or_insert(0) += 1;
+                self.instance(scope, loc, inst, m, out)?;
+            }
+            Record::Units(_) | Record::Up(_) | Record::North(_) | Record::Origin(_) => {
+                return Err(at(
+                    loc,
+                    format_args!(
+                        "header directive '{}' after the header",
+                        rec.record.keyword()
+                    ),
+                ))
+            }
+            Record::Define(_) | Record::EndDef => {
+                return Err(at(
+                    loc,
+                    format_args!("'{}' inside a definition", rec.record.keyword()),
+                ))
+            }
+            surface => {
+                let kind = match surface {
+                    Record::Face(_) => "faces",
+                    s => s.kind().map(|k| k.name()).unwrap_or("records"),
+                };
+                *self.report.records.entry(kind).or_insert(0) += 1;
+                match (m, surface) {
+                    (Some(m), Record::Face(face)) => {
+                        // A face moves with its vertex table: as a polygon.
+                        let pts = face_points(scope, loc, face)?;
+                        let poly = Record::Polygon(Polygon {
+                            outer: pts,
+                            holes: Vec::new(),
+                        });
+                        let moved = transform(&poly, m).map_err(|e| at(loc, e))?;
+                        self.surface(scope, loc, &moved, out)?;
+                    }
+                    (Some(m), s) => {
+                        let moved = transform(s, m).map_err(|e| at(loc, e))?;
+                        self.surface(scope, loc, &moved, out)?;
+                    }
+                    (None, s) => self.surface(scope, loc, s, out)?,
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Writes one surface record (input coordinates) in the output frame.
+    fn surface<V: Write>(
+        &mut self,
+        scope: &Scope,
+        loc: &Loc,
+        rec: &Record,
+        out: &mut RadWriter<V>,
+    ) -> Result<(), Error> {
+        let k = self.f_scale;
+        let md: &str = &scope.modifier;
+        match rec {
+            Record::Polygon(p) => {
+                let mut outer = std::mem::take(&mut self.pts);
+                outer.clear();
+                for &v in &p.outer {
+                    let q = self.map(v);
+                    outer.push(q);
+                }
+                let holes: Vec<Vec<DVec3>> = p
+                    .holes
+                    .iter()
+                    .map(|h| h.iter().map(|&v| self.map(v)).collect())
+                    .collect();
+                self.polygon(scope, loc, outer, holes, out)?;
+            }
+            Record::Face(face) => {
+                let verts = scope
+                    .vertices
+                    .as_ref()
+                    .ok_or_else(|| at(loc, "'face' without a 'vertices' table before it"))?;
+                let mut pts = std::mem::take(&mut self.pts);
+                pts.clear();
+                for &i in &face.indices {
+                    let v = *verts.get(i as usize).ok_or_else(|| {
+                        at(
+                            loc,
+                            format_args!(
+                                "face index '{i}' out of range; the vertex table has {} vertices",
+                                verts.len()
+                            ),
+                        )
+                    })?;
+                    let q = self.map(v);
+                    pts.push(q);
+                }
+                if self.clean_face(&pts) {
+                    // The common case: a vertex's text is made once and
+                    // reused by every face that shares it.
+                    self.note_use(scope);
+                    self.new_id(&scope.safe);
+                    let f = self.f;
+                    self.vtext.prepare(verts, f, self.f_identity);
+                    let vt = &mut self.vtext;
+                    out.polygon_with(md, &self.idbuf, face.indices.len(), |k, buf| {
+                        vt.append(face.indices[k] as usize, buf)
+                    })?;
+                    self.pts = pts;
+                } else {
+                    self.polygon(scope, loc, pts, Vec::new(), out)?;
+                }
+            }
+            Record::Sphere(s) => {
+                let r = s.radius * k;
+                if r <= FTINY {
+                    return self.drop_rec(
+                        loc,
+                        "degenerate",
+                        format_args!(
+                            "sphere radius '{}' at or below Radiance's FTINY (1e-6 m)",
+                            s.radius
+                        ),
+                    );
+                }
+                let c = self.map(s.centre);
+                self.note_use(scope);
+                self.new_id(&scope.safe);
+                out.sphere(md, &self.idbuf, c, r)?;
+            }
+            Record::Cylinder(cy) => {
+                let (p0, p1, r) = (self.map(cy.p0), self.map(cy.p1), cy.radius * k);
+                if r <= FTINY {
+                    return self.drop_rec(
+                        loc,
+                        "degenerate",
+                        format_args!(
+                            "cylinder radius '{}' at or below Radiance's FTINY (1e-6 m)",
+                            cy.radius
+                        ),
+                    );
+                }
+                if (p1 - p0).length() <= FTINY {
+                    return self.drop_rec(loc, "degenerate", "cylinder of zero length");
+                }
+                self.note_use(scope);
+                self.new_id(&scope.safe);
+                out.cylinder(md, &self.idbuf, p0, p1, r)?;
+                if cy.capped {
+                    let axis = (p1 - p0).normalize();
+                    out.ring(md, &self.id_with("e0"), p0, -axis, 0.0, r)?;
+                    out.ring(md, &self.id_with("e1"), p1, axis, 0.0, r)?;
+                }
+            }
+            Record::Reducer(rd) => {
+                let (p0, p1) = (self.map(rd.p0), self.map(rd.p1));
+                let (mut r0, mut r1) = (rd.r0 * k, rd.r1 * k);
+                if r0 < 0.0 || r1 < 0.0 {
+                    return Err(at(
+                        loc,
+                        format_args!(
+                            "negative radius in 'reducer' ('{}', '{}'); expected radii >= 0",
+                            rd.r0, rd.r1
+                        ),
+                    ));
+                }
+                // Radiance reads a radius within FTINY of 0 as an apex.
+                if r0 <= FTINY {
+                    r0 = 0.0;
+                }
+                if r1 <= FTINY {
+                    r1 = 0.0;
+                }
+                if r0 == 0.0 && r1 == 0.0 {
+                    return self.drop_rec(loc, "degenerate", "reducer with both radii zero");
+                }
+                if (p1 - p0).length() <= FTINY {
+                    return self.drop_rec(
+                        loc,
+                        "degenerate",
+                        "reducer of zero length (a flat annulus without an axis to face)",
+                    );
+                }
+                self.note_use(scope);
+                self.new_id(&scope.safe);
+                if (r0 - r1).abs() <= FTINY {
+                    // Radiance itself reads radii this close as a cylinder.
+                    out.cylinder(
+                        md,
+                        &self.idbuf,
+                        p0,
+                        p1,
+                        if r0 == r1 { r0 } else { 0.5 * (r0 + r1) },
+                    )?;
+                } else {
+                    out.cone(md, &self.idbuf, p0, p1, r0, r1)?;
+                }
+                if rd.capped {
+                    let axis = (p1 - p0).normalize();
+                    if r0 > 0.0 {
+                        out.ring(md, &self.id_with("e0"), p0, -axis, 0.0, r0)?;
+                    }
+                    if r1 > 0.0 {
+                        out.ring(md, &self.id_with("e1"), p1, axis, 0.0, r1)?;
+                    }
+                }
+            }
+            Record::Disc(d) => {
+                let (r, ri) = (d.radius * k, d.inner_radius * k);
+                if r <= FTINY || r - ri <= FTINY {
+                    return self.drop_rec(loc, "zero-area", "disc of zero area");
+                }
+                let c = self.map(d.centre);
+                let n = (self.f * d.normal).normalize();
+                self.note_use(scope);
+                self.new_id(&scope.safe);
+                out.ring(md, &self.idbuf, c, n, ri, r)?;
+            }
+            Record::Torus(t) => self.torus(scope, loc, t, out)?,
+            other => {
+                return Err(at(
+                    loc,
+                    format_args!("'{}' is not a surface", other.keyword()),
+                ))
+            }
+        }
+        Ok(())
+    }
+
+    /// True when a face needs none of [`State::polygon`]'s repairs: no
+    /// repeated vertex, some area, planar as Radiance judges it.
+    fn clean_face(&self, pts: &[DVec3]) -> bool {
+        if pts.windows(2).any(|w| w[0] == w[1]) || pts.first() == pts.last() {
+            return false;
+        }
+        let area2 = if pts.len() == 3 {
+            (pts[1] - pts[0]).cross(pts[2] - pts[0]).length()
+        } else {
+            mog::geom::newell_normal(pts).length()
+        };
+        let ext = extent(pts);
+        area2 > 1e-14 * ext * ext && (pts.len() == 3 || mog::geom::is_planar_for_radiance(pts))
+    }
+
+    /// A polygon already in the output frame.
+    fn polygon<V: Write>(
+        &mut self,
+        scope: &Scope,
+        loc: &Loc,
+        mut outer: Vec<DVec3>,
+        holes: Vec<Vec<DVec3>>,
+        out: &mut RadWriter<V>,
+    ) -> Result<(), Error> {
+        dedup_loop(&mut outer);
+        if outer.len() < 3 {
+            self.pts = outer;
+            return self.drop_rec(
+                loc,
+                "degenerate",
+                "polygon with fewer than 3 distinct vertices",
+            );
+        }
+        let area2 = if outer.len() == 3 {
+            (outer[1] - outer[0]).cross(outer[2] - outer[0]).length()
+        } else {
+            mog::geom::newell_normal(&outer).length()
+        };
+        let ext = extent(&outer);
+        if area2.is_nan() || area2 <= 1e-14 * ext * ext {
+            self.pts = outer;
+            return self.drop_rec(loc, "zero-area", "polygon of zero area");
+        }
+        self.note_use(scope);
+        self.new_id(&scope.safe);
+        if holes.is_empty() {
+            if outer.len() == 3 || mog::geom::is_planar_for_radiance(&outer) {
+                let r = out.polygon(&scope.modifier, &self.idbuf, &outer);
+                self.pts = outer;
+                return Ok(r?);
+            }
+            let poly = Polygon { outer, holes };
+            return self.split(scope, loc, &poly, out);
+        }
+        let poly = Polygon { outer, holes };
+        match mog::geom::keyhole(&poly) {
+            Ok(ring) if mog::geom::is_planar_for_radiance(&ring) => {
+                self.report.keyholed += 1;
+                out.polygon(&scope.modifier, &self.idbuf, &ring)?;
+                Ok(())
+            }
+            Ok(_) => self.split(scope, loc, &poly, out),
+            Err(e) => Err(at(
+                loc,
+                format_args!("face with holes in object '{}': {e}", scope.object),
+            )),
+        }
+    }
+
+    /// A face Radiance would call non-planar: triangles of its best-fit-plane triangulation.
+    fn split<V: Write>(
+        &mut self,
+        scope: &Scope,
+        loc: &Loc,
+        poly: &Polygon,
+        out: &mut RadWriter<V>,
+    ) -> Result<(), Error> {
+        let tris = mog::geom::triangulate(poly).map_err(|e| {
+            at(
+                loc,
+                format_args!(
+                    "non-planar face in object '{}' cannot be split: {e}",
+                    scope.object
+                ),
+            )
+        })?;
+        self.report.split += 1;
+        for (k, t) in tris.iter().enumerate() {
+            let id = self.id_with(&k.to_string());
+            out.polygon(&scope.modifier, &id, t)?;
+        }
+        Ok(())
+    }
+
+    fn torus<V: Write>(
+        &mut self,
+        scope: &Scope,
+        loc: &Loc,
+        t: &mog::Torus,
+        out: &mut RadWriter<V>,
+    ) -> Result<(), Error> {
+        let k = self.f_scale;
+        let moved = mog::Torus {
+            centre: self.map(t.centre),
+            axis: self.f * t.axis,
+            start: self.f * t.start,
+            bend_radius: t.bend_radius * k,
+            pipe_radius: t.pipe_radius * k,
+            ..*t
+        };
+        let f = torus::Frame::new(&moved).map_err(|e| at(loc, e))?;
+        if f.pipe <= FTINY {
+            return self.drop_rec(
+                loc,
+                "degenerate",
+                format_args!(
+                    "torus pipe radius '{}' at or below Radiance's FTINY (1e-6 m)",
+                    t.pipe_radius
+                ),
+            );
+        }
+        self.map(f.centre_line(f.sweep) + f.pipe * f.w);
+        self.note_use(scope);
+        self.new_id(&scope.safe);
+        let md: &str = &scope.modifier;
+        let n = torus::worm_segments(self.opts.torus, f.bend, f.sweep);
+        if scope.opaque {
+            if scope.code.is_none() {
+                self.inherit_tori = true;
+            }
+            let dev = torus::worm_deviation(&f, n);
+            self.report.worms += 1;
+            self.report.worm_segments += n;
+            self.report.max_deviation = self.report.max_deviation.max(dev);
+            for part in torus::worm(&f, n, t.capped) {
+                match part {
+                    torus::WormPart::Sphere { i, centre } => {
+                        out.sphere(md, &self.id_with(&format!("s{i}")), centre, f.pipe)?
+                    }
+                    torus::WormPart::Cylinder { i, p0, p1 } => {
+                        out.cylinder(md, &self.id_with(&format!("c{i}")), p0, p1, f.pipe)?
+                    }
+                    torus::WormPart::Cap {
+                        end,
+                        centre,
+                        normal,
+                    } => out.ring(
+                        md,
+                        &self.id_with(&format!("e{end}")),
+                        centre,
+                        normal,
+                        0.0,
+                        f.pipe,
+                    )?,
+                }
+            }
+        } else {
+            let target = match self.opts.torus {
+                Segmentation::Tolerance(tol) => tol,
+                Segmentation::Step(_) => torus::worm_deviation(&f, n),
+            };
+            let (na, nm) = torus::facet_counts(&f, target);
+            let dev = torus::facet_deviation(&f, na, nm);
+            let quads = torus::facets(&f, na, nm, t.capped);
+            self.report.faceted += 1;
+            self.report.facets += quads.len();
+            self.report.max_deviation = self.report.max_deviation.max(dev);
+            for (j, q) in quads.iter().enumerate() {
+                out.polygon(md, &self.id_with(&format!("f{j}")), q)?;
+            }
+        }
+        Ok(())
+    }
+
+    fn instance<V: Write>(
+        &mut self,
+        scope: &Scope,
+        loc: &Loc,
+        inst: &Instance,
+        outer: Option<&DMat4>,
+        out: &mut RadWriter<V>,
+    ) -> Result<(), Error> {
+        let body = self.defs.get(&inst.name).cloned().ok_or_else(|| {
+            at(
+                loc,
+                format_args!(
+                    "instance of '{}' before its definition; expected 'define {}' first",
+                    inst.name, inst.name
+                ),
+            )
+        })?;
+        let m = match outer {
+            Some(o) => *o * inst.to_dmat4(),
+            None => inst.to_dmat4(),
+        };
+        // The placement in the output frame, P = F M F^-1, takes the
+        // definition file's (output-frame) coordinates to the scene's.
+        let f4 = DMat4::from_mat3(self.f);
+        let p = f4 * m * f4.inverse();
+        let lin = DMat3::from_mat4(p);
+        let mut reason: Option<&str> = None;
+        let mut sim = None;
+        if self.opts.defs.is_none() {
+            reason = Some("no --defs directory");
+        } else {
+            sim = similarity(&lin);
+            if sim.is_none() {
+                reason = Some("not rotation, uniform scale and translation");
+            }
+        }
+        if reason.is_none() {
+            self.ensure_def_file(&inst.name, loc)?;
+            if self.written[&inst.name].inherited_tori && !scope.opaque {
+                reason = Some("tori inheriting a non-opaque material");
+            }
+        }
+        if let Some(why) = reason {
+            *self.report.expanded.entry(why.to_string()).or_insert(0) += 1;
+            if self.opts.defs.is_some() {
+                out.line(&format!(
+                    "# mog2rad: instance of '{}' at {loc} expanded: {why}",
+                    inst.name
+                ))?;
+            }
+            let mut inner = Scope {
+                material_set: false,
+                object: Arc::from(""),
+                safe: Arc::from("mog"),
+                vertices: None,
+                ..scope.clone()
+            };
+            for r in body.iter() {
+                self.body(&mut inner, r, Some(&m), out)
+                    .map_err(|e| match e {
+                        Error::Input(msg) => Error::Input(format!(
+                            "{msg} (placed by the instance of '{}' at {loc})",
+                            inst.name
+                        )),
+                        io => io,
+                    })?;
+            }
+            return Ok(());
+        }
+        let (s, q) = sim.expect("a similarity");
+        let def = self.written[&inst.name].clone();
+        self.report.placed += 1;
+        self.new_id(&scope.safe);
+        let prefix = String::from_utf8_lossy(&self.idbuf).into_owned();
+        if def.uses_inherit {
+            if scope.code.is_none() {
+                self.inherit_used = true;
+            } else {
+                self.note_use(scope);
+            }
+            out.alias(&inherit_alias(&inst.name), &scope.modifier)?;
+        }
+        if def.inherited_tori && scope.code.is_none() {
+            self.inherit_tori = true;
+        }
+        let reference = if self.in_def_file {
+            &def.file_name
+        } else {
+            &def.reference
+        };
+        out.command(&format!(
+            "xform -n {prefix}{} {reference}",
+            xform_args(s, &q, p.w_axis.truncate())
+        ))?;
+        Ok(())
+    }
+
+    /// Writes a definition's file once, in the output frame; its surfaces
+    /// without a material of their own get the inherit alias, which each
+    /// placement defines just before its `!xform` line.
+    fn ensure_def_file(&mut self, name: &str, loc: &Loc) -> Result<(), Error> {
+        if self.written.contains_key(name) {
+            return Ok(());
+        }
+        let defs = self.opts.defs.clone().expect("defs mode");
+        let body = self.defs[name].clone();
+        let file_name = format!("{}.rad", safe_name(name));
+        let path = defs.dir.join(&file_name);
+        let reference = if defs.reference.is_empty() {
+            file_name.clone()
+        } else {
+            format!("{}/{}", defs.reference.trim_end_matches('/'), file_name)
+        };
+        std::fs::create_dir_all(&defs.dir).map_err(|e| {
+            Error::Input(format!(
+                "{}: cannot create definition directory: {e}",
+                defs.dir.display()
+            ))
+        })?;
+        let fh = File::create(&path)
+            .map_err(|e| Error::Input(format!("{}: cannot create: {e}", path.display())))?;
+        let mut w = RadWriter::new(BufWriter::new(fh));
+        w.line(&format!(
+            "# mog2rad: definition '{name}' of {}, placed by the scene's !xform lines",
+            loc.file
+        ))?;
+        let mut scope = Scope {
+            modifier: Arc::from(inherit_alias(name)),
+            code: None,
+            opaque: true,
+            material_set: false,
+            object: Arc::from(""),
+            safe: Arc::from("mog"),
+            vertices: None,
+        };
+        // Recursion is forbidden by the format; mark it anyway so it cannot loop.
+        self.written.insert(
+            name.to_string(),
+            DefFile {
+                reference: reference.clone(),
+                file_name: file_name.clone(),
+                uses_inherit: false,
+                inherited_tori: false,
+            },
+        );
+        let saved = (
+            std::mem::take(&mut self.inherit_used),
+            std::mem::take(&mut self.inherit_tori),
+            std::mem::replace(&mut self.in_def_file, true),
+        );
+        for r in body.iter() {
+            self.body(&mut scope, r, None, &mut w)?;
+        }
+        let (uses_inherit, inherited_tori) = (self.inherit_used, self.inherit_tori);
+        (self.inherit_used, self.inherit_tori, self.in_def_file) = saved;
+        self.report.def_prims.add(&w.counts);
+        w.into_inner()?;
+        self.report
+            .def_files
+            .insert(name.to_string(), path.display().to_string());
+        self.written.insert(
+            name.to_string(),
+            DefFile {
+                reference,
+                file_name,
+                uses_inherit,
+                inherited_tori,
+            },
+        );
+        Ok(())
+    }
+
+    fn finish(mut self, prims: PrimCounts) -> Result<Report, Error> {
+        if let Some((name, loc, _)) = &self.capturing {
+            return Err(at(loc, format_args!("definition '{name}' has no 'enddef'")));
+        }
+        if let Some(m) = &self.opts.materials {
+            let missing: Vec<&str> = self
+                .report
+                .used
+                .iter()
+                .map(String::as_str)
+                .filter(|c| !m.is_defined(c))
+                .collect();
+            if !missing.is_empty() {
+                return Err(Error::Input(format!(
+                    "{}: {} material code{} used but not defined: {}",
+                    self.opts.materials_name,
+                    missing.len(),
+                    if missing.len() == 1 { "" } else { "s" },
+                    missing
+                        .iter()
+                        .map(|c| format!("'{c}'"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                )));
+            }
+            for c in &self.report.used {
+                if let Err(e) = m.opacity(c) {
+                    return Err(Error::Input(format!("{}: {e}", self.opts.materials_name)));
+                }
+            }
+            self.report.unused = m
+                .names()
+                .filter(|n| !self.report.used.contains(*n))
+                .map(str::to_string)
+                .collect();
+        }
+        if self.report.max_coord >= FAR {
+            let msg = format!(
+                "coordinates reach {} m from the origin; Radiance keeps about 1e-6 of the scene's size as its smallest detail (store the model near 0 with a MOG 'origin')",
+                crate::num::fmt_f64(self.report.max_coord)
+            );
+            (self.warn)("far-from-origin", &msg).map_err(Error::Input)?;
+        }
+        self.report.prims = prims;
+        Ok(self.report)
+    }
+}
+
+fn face_points(scope: &Scope, loc: &Loc, face: &Face) -> Result<Vec<DVec3>, Error> {
+    let verts = scope
+        .vertices
+        .as_ref()
+        .ok_or_else(|| at(loc, "'face' without a 'vertices' table before it"))?;
+    face.indices
+        .iter()
+        .map(|&i| {
+            verts.get(i as usize).copied().ok_or_else(|| {
+                at(
+                    loc,
+                    format_args!(
+                        "face index '{i}' out of range; the vertex table has {} vertices",
+                        verts.len()
+                    ),
+                )
+            })
+        })
+        .collect()
+}
+
+/// An instance transform applied to a definition's record.
+fn transform(rec: &Record, m: &DMat4) -> Result<Record, String> {
+    mog::geom::transform_record(rec, m).map_err(|e| e.to_string())
+}
+
+/// Drops consecutive repeated vertices (and a last that repeats the first).
+fn dedup_loop(pts: &mut Vec<DVec3>) {
+    pts.dedup();
+    while pts.len() > 1 && pts.first() == pts.last() {
+        pts.pop();
+    }
+}
+
+fn extent(pts: &[DVec3]) -> f64 {
+    let (mut lo, mut hi) = (pts[0], pts[0]);
+    for &p in &pts[1..] {
+        lo = lo.min(p);
+        hi = hi.max(p);
+    }
+    (hi - lo).max_element()
+}
+
+/// The printed text of each point of one vertex table, in the output frame,
+/// made on first use: a mesh vertex is shared by about six triangles, and
+/// printing floats is most of a converter's time.
+#[derive(Debug, Default)]
+struct VertexText {
+    /// The table the text is for (compared by `Arc` identity).
+    table: Option<Arc<Vec<DVec3>>>,
+    f: Option<DMat3>,
+    /// Per vertex: start and length in `arena`; length 0 = not made yet.
+    spans: Vec<(u32, u32)>,
+    arena: Vec<u8>,
+}
+
+impl VertexText {
+    fn prepare(&mut self, table: &Arc<Vec<DVec3>>, f: DMat3, identity: bool) {
+        if self.table.as_ref().is_some_and(|t| Arc::ptr_eq(t, table)) {
+            return;
+        }
+        self.table = Some(table.clone());
+        self.f = (!identity).then_some(f);
+        self.spans.clear();
+        self.spans.resize(table.len(), (0, 0));
+        self.arena.clear();
+    }
+
+    /// Appends the text of point `i` to `buf`.
+    fn append(&mut self, i: usize, buf: &mut Vec<u8>) {
+        let (mut start, mut len) = self.spans[i];
+        if len == 0 {
+            start = self.arena.len() as u32;
+            let p = self.table.as_ref().expect("prepared")[i];
+            let p = match self.f {
+                Some(f) => f * p,
+                None => p,
+            };
+            crate::num::push_f64(&mut self.arena, p.x);
+            self.arena.push(b' ');
+            crate::num::push_f64(&mut self.arena, p.y);
+            self.arena.push(b' ');
+            crate::num::push_f64(&mut self.arena, p.z);
+            len = self.arena.len() as u32 - start;
+            self.spans[i] = (start, len);
+        }
+        buf.extend_from_slice(&self.arena[start as usize..(start + len) as usize]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn rot(a: f64, b: f64, c: f64) -> DMat3 {
+        DMat3::from_rotation_z(c.to_radians())
+            * DMat3::from_rotation_y(b.to_radians())
+            * DMat3::from_rotation_x(a.to_radians())
+    }
+
+    #[test]
+    fn xform_arguments_read_as_xform_applies_them() {
+        assert_eq!(xform_args(1.0, &DMat3::IDENTITY, DVec3::ZERO), "");
+        assert_eq!(
+            xform_args(2.0, &rot(0.0, 0.0, 90.0), DVec3::new(5.0, 1.0, 0.0)),
+            " -rz 90 -s 2 -t 5 1 0"
+        );
+        // Gimbal lock: b = 90 degrees, the rest folded into c.
+        let (a, b, c) = euler_xyz(&rot(30.0, 90.0, 10.0));
+        let back = rot(a, b, c);
+        assert!((back - rot(30.0, 90.0, 10.0))
+            .to_cols_array()
+            .iter()
+            .all(|x| x.abs() < 1e-12));
+    }
+
+    #[test]
+    fn similarity_refuses_mirrors_shears_and_stretches() {
+        assert!(similarity(&DMat3::from_diagonal(DVec3::new(-1.0, 1.0, 1.0))).is_none());
+        assert!(similarity(&DMat3::from_diagonal(DVec3::new(1.0, 2.0, 1.0))).is_none());
+        assert!(similarity(&DMat3::from_cols(
+            DVec3::X,
+            DVec3::new(0.5, 1.0, 0.0),
+            DVec3::Z
+        ))
+        .is_none());
+        let (s, q) = similarity(&(rot(10.0, 20.0, 30.0) * 3.0)).unwrap();
+        assert!(
+            (s - 3.0).abs() < 1e-15 && (q - rot(10.0, 20.0, 30.0)).abs_diff_eq(DMat3::ZERO, 1e-15)
+        );
+    }
+
+    #[test]
+    fn safe_names_keep_identifiers_unique() {
+        assert_eq!(safe_name(""), "mog");
+        assert_eq!(safe_name("tree/ground"), "tree/ground");
+        assert_eq!(safe_name("wall 1.5 \"x\""), "wall_1_5__x_");
+        assert!(!safe_name("a.b.c").contains('.'));
+    }
+
+    proptest! {
+        #[test]
+        fn euler_angles_recompose_any_rotation(a in -180.0f64..180.0, b in -90.0f64..90.0, c in -180.0f64..180.0) {
+            let q = rot(a, b, c);
+            let (x, y, z) = euler_xyz(&q);
+            let back = rot(x, y, z);
+            prop_assert!((back - q).to_cols_array().iter().all(|e| e.abs() < 1e-12), "{a} {b} {c} -> {x} {y} {z}");
+        }
+    }
+}

@@ -1,0 +1,154 @@
+//! The `mog2rad` program: parse the command line, call the library, map the result.
+
+use clap::Parser;
+use cliutil::{Failure, Output, Warnings};
+use mog2rad::{DefsDir, Materials, Options, Segmentation, UnitsMode, UpMode};
+use std::path::PathBuf;
+
+const EXAMPLES: &str = "EXAMPLES:
+  Convert a model; materials assumed opaque, tori as genworm worms (10 degrees a segment):
+    mog2rad plant.mog -o plant.rad
+  With the material library, so light sources and glass get overlap-free tori:
+    mog2rad -M materials.rad plant.mog -o plant.rad && oconv materials.rad plant.rad > plant.oct
+  Smoother pipes: at most 1 mm between the true torus and the primitives:
+    mog2rad --torus-tolerance 0.001 plant.mog > plant.rad
+  Keep instanced definitions in their own files, placed with !xform:
+    eagle2mog --keep-instances site.asc | mog2rad --defs site.d -o site.rad";
+
+/// Convert MOG geometry to a Radiance scene description.
+///
+/// Polygons become `polygon`s (a face with holes one keyhole polygon, a face
+/// Radiance would call non-planar triangles), mesh faces `polygon`s,
+/// spheres `sphere`s, pipes `cylinder`s (+ `ring` caps), reducers `cone`s,
+/// discs `ring`s. Tori (curved pipes) become cylinders joined by spheres as
+/// Radiance's genworm makes them, or, for non-opaque materials (light
+/// sources, glass, translucent; known from -M), a faceted surface without
+/// overlaps. Coordinates are written in metres with +Z up. The header says
+/// what was written, dropped and assumed.
+#[derive(Parser, Debug)]
+#[command(name = "mog2rad", version, after_help = EXAMPLES)]
+struct Args {
+    /// MOG input file; `-` or none reads standard input.
+    file: Option<PathBuf>,
+    /// Write to FILE instead of standard output (replaced only on success).
+    #[arg(short = 'o', value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Radiance material definitions: every material code used must be
+    /// defined here, and non-opaque ones get overlap-free tori.
+    #[arg(short = 'M', value_name = "FILE")]
+    materials: Option<PathBuf>,
+    /// Put PREFIX before every material code to make the modifier name.
+    #[arg(long, value_name = "PREFIX", default_value = "")]
+    prefix: String,
+    /// Output units: `m` converts the MOG header's units to metres; `keep`
+    /// writes coordinates as they are.
+    #[arg(long, value_name = "m|keep", default_value = "m", value_parser = ["m", "keep"])]
+    units: String,
+    /// Output up axis: `z` turns a `up y` stream to Radiance's +Z up; `keep`
+    /// leaves it.
+    #[arg(long, value_name = "z|keep", default_value = "z", value_parser = ["z", "keep"])]
+    up: String,
+    /// Cut tori into one segment per DEG degrees of sweep.
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 10.0,
+        conflicts_with = "torus_tolerance"
+    )]
+    torus_step: f64,
+    /// Cut tori into as few segments as keep the largest distance between
+    /// the true torus and the primitives within LENGTH (output units).
+    #[arg(long, value_name = "LENGTH")]
+    torus_tolerance: Option<f64>,
+    /// Write each instanced definition once into DIR/NAME.rad and place it
+    /// with `!xform` lines (rotation, uniform scale and translation only;
+    /// other instances are expanded). DIR is written into the lines as
+    /// given: run oconv from the same directory. Without it every instance
+    /// is expanded.
+    #[arg(long, value_name = "DIR")]
+    defs: Option<PathBuf>,
+    /// Treat warnings (dropped records) as errors.
+    #[arg(long)]
+    strict: bool,
+}
+
+fn main() -> std::process::ExitCode {
+    let args: Args = cliutil::parse_args();
+    cliutil::run("mog2rad", || run(args))
+}
+
+fn run(args: Args) -> Result<(), Failure> {
+    let torus = match args.torus_tolerance {
+        Some(t) if t > 0.0 && t.is_finite() => Segmentation::Tolerance(t),
+        Some(t) => {
+            return Err(cliutil::usage_error(format!(
+                "--torus-tolerance '{t}'; expected a length > 0"
+            )))
+        }
+        None if args.torus_step > 0.0 && args.torus_step <= 360.0 => {
+            Segmentation::Step(args.torus_step)
+        }
+        None => {
+            return Err(cliutil::usage_error(format!(
+                "--torus-step '{}'; expected degrees in (0, 360]",
+                args.torus_step
+            )))
+        }
+    };
+    let (materials, materials_name) = match &args.materials {
+        Some(p) => {
+            let name = p.display().to_string();
+            let text = std::fs::read_to_string(p)
+                .map_err(|e| cliutil::input_error(format!("{name}: cannot read: {e}")))?;
+            (
+                Some(Materials::parse(&text, &name).map_err(cliutil::input_error)?),
+                name,
+            )
+        }
+        None => (None, String::new()),
+    };
+    let defs = args.defs.as_ref().map(|d| DefsDir {
+        dir: d.clone(),
+        reference: d.display().to_string(),
+    });
+    let opts = Options {
+        units: if args.units == "keep" {
+            UnitsMode::Keep
+        } else {
+            UnitsMode::Metres
+        },
+        up: if args.up == "keep" {
+            UpMode::Keep
+        } else {
+            UpMode::Z
+        },
+        prefix: args.prefix.clone(),
+        torus,
+        materials,
+        materials_name,
+        defs,
+    };
+    let (name, input) = cliutil::open_input(args.file.as_deref())?;
+    let mut out = Output::create(args.output.as_deref())?;
+    let mut warnings = Warnings::new("mog2rad", args.strict);
+    let mut warn = |kind: &str, msg: &str| warnings.warn(kind, msg).map_err(|f| f.to_string());
+    let provenance = cliutil::provenance_line("mog2rad");
+    let result = mog2rad::convert(input, &name, &mut out, &opts, &provenance, &mut warn);
+    warnings.summarize();
+    match result {
+        Ok(_) => out.finish(),
+        Err(mog2rad::Error::Input(m)) => Err(Failure::Input(m)),
+        Err(mog2rad::Error::Io(e)) => Err(Failure::from(e)),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn verify_cli() {
+        Args::command().debug_assert();
+    }
+}

@@ -1,0 +1,90 @@
+//! Number output: the shortest decimal text that reads back to the same
+//! f64, in the project's notation (plain for 1e-5 <= |x| < 1e16, else
+//! `1.5e-7`), with no `.0` on whole numbers and no `-0`.
+//!
+//! Printing floats is most of a converter's work (obj2rad spends its time in
+//! `printf`), so this goes through `zmij` (Schubfach, no allocation) rather
+//! than `core::fmt`.
+
+/// Appends the text of `x` to `out`. `x` must be finite: the converter checks
+/// every value it computes before printing it.
+pub fn push_f64(out: &mut Vec<u8>, x: f64) {
+    debug_assert!(x.is_finite(), "non-finite value reached the writer");
+    if x == 0.0 {
+        out.push(b'0');
+        return;
+    }
+    let mut buf = zmij::Buffer::new();
+    let s = buf.format_finite(x).as_bytes();
+    let s = s.strip_suffix(b".0").unwrap_or(s);
+    for &c in s {
+        if c != b'+' {
+            out.push(c);
+        }
+    }
+}
+
+/// The text of `x` as a `String` (for headers and messages).
+pub fn fmt_f64(x: f64) -> String {
+    let mut v = Vec::with_capacity(24);
+    push_f64(&mut v, x);
+    String::from_utf8(v).expect("ascii")
+}
+
+/// Appends a non-negative integer.
+pub fn push_usize(out: &mut Vec<u8>, mut n: usize) {
+    let mut tmp = [0u8; 20];
+    let mut i = tmp.len();
+    loop {
+        i -= 1;
+        tmp[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    out.extend_from_slice(&tmp[i..]);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn notation_matches_the_project_rules() {
+        for (x, s) in [
+            (1.0, "1"),
+            (-0.0, "0"),
+            (0.5, "0.5"),
+            (1e-5, "0.00001"),
+            (1e-6, "1e-6"),
+            (-1.5e-7, "-1.5e-7"),
+            (1e15, "1000000000000000"),
+            (1e16, "1e16"),
+            (0.1 + 0.2, "0.30000000000000004"),
+            (3e300, "3e300"),
+        ] {
+            assert_eq!(fmt_f64(x), s);
+        }
+        let mut v = Vec::new();
+        push_usize(&mut v, 0);
+        v.push(b' ');
+        push_usize(&mut v, 1234567890);
+        assert_eq!(v, b"0 1234567890");
+    }
+
+    proptest! {
+        #[test]
+        fn reads_back_exactly(bits in any::<u64>()) {
+            let x = f64::from_bits(bits);
+            prop_assume!(x.is_finite());
+            let s = fmt_f64(x);
+            let y: f64 = s.parse().unwrap();
+            prop_assert!(y == x, "{x:e} printed as {s} read back as {y:e}");
+            // Same number of significant digits as Rust's own shortest form.
+            let digits = |t: &str| t.trim_start_matches('-').split('e').next().unwrap().replace('.', "").trim_matches('0').len();
+            prop_assert_eq!(digits(&s), digits(&format!("{:e}", x)));
+        }
+    }
+}

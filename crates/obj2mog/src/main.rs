@@ -1,0 +1,118 @@
+use clap::Parser;
+use cliutil::{Failure, Output, Warnings};
+use obj2mog::matmap::MaterialMap;
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+/// Convert a Wavefront OBJ file (and its .mtl libraries) to MOG.
+///
+/// Each group or object with one material becomes a shared-vertex mesh (a
+/// `vertices` table with the normals and texture coordinates the faces use,
+/// then `face` records). Faces stay n-gons, so `mogtri` can triangulate
+/// concave ones correctly. Negative (relative) indices are resolved. `usemtl`
+/// names become material codes through --map, or pass through made safe for
+/// Radiance; .mtl colours are recorded as `matinfo`. Errors name the file,
+/// line and column; nothing is written when the input is broken.
+#[derive(Parser, Debug)]
+#[command(
+    name = "obj2mog",
+    version,
+    after_help = "EXAMPLES:
+  obj2mog chair.obj > chair.mog
+  obj2mog --map materials.map office.obj | mogsplit
+      map usemtl names to library codes (docs/formats/material-map.md)
+  obj2mog --list-materials office.obj > materials.map
+      list the material names and the codes they get; edit it into a map
+  obj2mog --units mm part.obj | mogtri | mog2rad > part.rad"
+)]
+struct Args {
+    /// OBJ file; `-` or none reads standard input (mtllib then relative to the current directory).
+    file: Option<PathBuf>,
+    /// Write to FILE (atomically) instead of standard output.
+    #[arg(short, long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Material map file: lines `NAME CODE`, `"name with blanks" CODE`, `* CODE`.
+    #[arg(long, value_name = "FILE")]
+    map: Option<PathBuf>,
+    /// Print the material names the file uses and the codes they map to (a map file), and convert nothing.
+    #[arg(long)]
+    list_materials: bool,
+    /// Unit of the file's coordinates, for the MOG header.
+    #[arg(long, default_value = "m", value_parser = ["m", "mm", "cm", "ft", "in"])]
+    units: String,
+    /// Up axis of the file, for the MOG header (obj2rad keeps coordinates as they are: z).
+    #[arg(long, default_value = "z", value_parser = ["z", "y"])]
+    up: String,
+    /// Treat warnings as errors.
+    #[arg(long)]
+    strict: bool,
+}
+
+const PROG: &str = "obj2mog";
+
+fn main() -> std::process::ExitCode {
+    let args: Args = cliutil::parse_args();
+    cliutil::run(PROG, || run(&args))
+}
+
+fn read_map(path: Option<&Path>) -> Result<MaterialMap, Failure> {
+    let Some(p) = path else {
+        return Ok(MaterialMap::default());
+    };
+    let name = p.display().to_string();
+    let text = std::fs::read_to_string(p)
+        .map_err(|e| Failure::Input(format!("{name}: cannot read map: {e}")))?;
+    MaterialMap::parse(&text, &name).map_err(|e| Failure::Input(e.to_string()))
+}
+
+fn run(args: &Args) -> Result<(), Failure> {
+    let map = read_map(args.map.as_deref())?;
+    let stdin = args.file.as_deref().is_none_or(|p| p.as_os_str() == "-");
+    let name = cliutil::input_name(args.file.as_deref());
+    let mut opts = obj2mog::Options {
+        map,
+        units: mog::Units::from_token(&args.units).expect("clap checked the unit"),
+        up: mog::UpAxis::from_token(&args.up).expect("clap checked the axis"),
+        base_dir: PathBuf::from("."),
+    };
+    let conv = if stdin {
+        let mut text = Vec::new();
+        std::io::stdin()
+            .read_to_end(&mut text)
+            .map_err(|e| Failure::Input(format!("{name}: cannot read: {e}")))?;
+        obj2mog::convert_text(&text, &name, &opts)
+    } else {
+        let p = args.file.as_deref().expect("a file");
+        if let Some(d) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
+            opts.base_dir = d.to_path_buf();
+        }
+        obj2mog::convert_path(p, &opts)
+    }
+    .map_err(|e| Failure::Input(e.to_string()))?;
+    let mut warnings = Warnings::new(PROG, args.strict);
+    for w in &conv.warnings {
+        warnings.warn(w.kind, &w.message)?;
+    }
+    let mut out = Output::create(args.output.as_deref())?;
+    if args.list_materials {
+        out.write_all(conv.resolver.listing(&name).as_bytes())?;
+        warnings.summarize();
+        return out.finish();
+    }
+    let mut w = mog::write::Writer::new(out, &cliutil::provenance_line(PROG))?;
+    conv.for_each_record(|r| w.write(r))?;
+    w.finish()?;
+    warnings.summarize();
+    w.into_inner().finish()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn verify_cli() {
+        Args::command().debug_assert();
+    }
+}

@@ -1,0 +1,707 @@
+//! From parsed primitives to a scene the tracer can use: modifiers resolved
+//! (including aliases) as Radiance resolves them, each surface's material and
+//! pattern chain built once and shared, light sources listed, a BVH over the
+//! surfaces.
+//!
+//! Only what surfaces use is built: a material or pattern that no surface
+//! reaches is never looked at beyond its syntax, so a scene library full of
+//! unused `BSDF`s still renders. Anything a surface does use and we cannot
+//! render is an error naming its type, file and line.
+
+use crate::bvh::Bvh;
+use crate::geom::{Shape, ShapeError};
+use crate::shading::{self, Apply, PatternFiles};
+use glam::DVec3;
+use radscene::{Loc, Primitive};
+use std::collections::HashMap;
+use std::fmt;
+use std::sync::Arc;
+
+/// Values below this are zero (Radiance's FTINY).
+pub const FTINY: f64 = 1e-6;
+
+/// A located scene error.
+#[derive(Debug, Clone)]
+pub struct SceneError(pub String);
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for SceneError {}
+
+fn located(loc: &Loc, msg: impl fmt::Display) -> SceneError {
+    SceneError(format!("{loc}: {msg}"))
+}
+
+/// An alternate material (illum and mirror's string argument).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Alt {
+    /// No alternate given.
+    None,
+    /// `void`: transparent when passed.
+    Void,
+    Mat(u32),
+}
+
+#[derive(Debug, Clone)]
+pub enum MatKind {
+    /// plastic and metal: colour, specularity, roughness.
+    Normal {
+        metal: bool,
+        color: DVec3,
+        spec: f64,
+        rough: f64,
+    },
+    Trans {
+        color: DVec3,
+        spec: f64,
+        rough: f64,
+        trans: f64,
+        tspec: f64,
+    },
+    Glass {
+        color: DVec3,
+        rindex: f64,
+    },
+    /// Colour is transmission per unit length; `nratio` is the index at
+    /// Radiance's 550 nm.
+    Dielectric {
+        color: DVec3,
+        nratio: f64,
+    },
+    Mirror {
+        color: DVec3,
+        alt: Alt,
+    },
+    Light {
+        color: DVec3,
+    },
+    Glow {
+        color: DVec3,
+        radius: f64,
+    },
+    Illum {
+        color: DVec3,
+        alt: Alt,
+    },
+    Spot {
+        color: DVec3,
+        cos_half: f64,
+        aim: DVec3,
+    },
+}
+
+impl MatKind {
+    pub fn is_light(&self) -> bool {
+        matches!(
+            self,
+            MatKind::Light { .. }
+                | MatKind::Glow { .. }
+                | MatKind::Illum { .. }
+                | MatKind::Spot { .. }
+        )
+    }
+}
+
+pub struct Material {
+    pub kind: MatKind,
+    /// Patterns in the order Radiance applies them.
+    pub patterns: Vec<Arc<dyn Apply>>,
+    pub ident: String,
+    pub loc: Loc,
+}
+
+pub struct Surface {
+    pub shape: Shape,
+    pub mat: u32,
+    pub ident: String,
+    pub loc: Loc,
+}
+
+/// A `source` primitive: a direction and a cone of directions.
+pub struct Distant {
+    pub dir: DVec3,
+    /// Solid angle (sr), 2 pi (1 - cos(angle/2)).
+    pub omega: f64,
+    pub cos_half: f64,
+    pub mat: u32,
+    /// Sampled by shadow rays (light, illum, spotlight); glows are not.
+    pub sampled: bool,
+    pub ident: String,
+}
+
+/// A local light source for the direct calculation.
+pub struct LocalSource {
+    pub surface: u32,
+    /// Glow radius of influence (infinite for light/illum/spotlight).
+    pub prox: f64,
+}
+
+pub struct Scene {
+    pub surfaces: Vec<Surface>,
+    pub materials: Vec<Material>,
+    pub distant: Vec<Distant>,
+    pub sources: Vec<LocalSource>,
+    pub bvh: Bvh,
+    /// Counted, located warnings (degenerate surfaces skipped, ...).
+    pub warnings: Vec<String>,
+    /// Diagonal of the scene's bounds (for ray offsets).
+    pub size: f64,
+    /// Every pattern built, in definition order (for their counted warnings).
+    pub patterns: Vec<Arc<dyn Apply>>,
+    /// Transparent polygons (windows) when there is a sky: the tracer may
+    /// aim diffuse samples through them.
+    pub portals: Vec<u32>,
+}
+
+/// A resolved modifier: which primitive gives its type and arguments, and
+/// which node is its own modifier.
+#[derive(Clone, Copy)]
+struct Node {
+    src: usize,
+    modifier: Option<usize>,
+}
+
+struct Builder<'a> {
+    prims: &'a [Primitive],
+    nodes: Vec<Node>,
+    patterns: HashMap<usize, Arc<dyn Apply>>,
+    materials: Vec<Material>,
+    mat_of_chain: HashMap<usize, u32>,
+    files: &'a PatternFiles,
+    /// Name → node, as defined up to each primitive (Radiance's lastmod).
+    names_at: Vec<Option<HashMap<String, usize>>>,
+}
+
+/// Builds the scene. `files` finds the function, data and picture files
+/// patterns name.
+pub fn build(prims: &[Primitive], files: &PatternFiles) -> Result<Scene, SceneError> {
+    let mut b = Builder {
+        prims,
+        nodes: Vec::new(),
+        patterns: HashMap::new(),
+        materials: Vec::new(),
+        mat_of_chain: HashMap::new(),
+        files,
+        names_at: Vec::new(),
+    };
+    let mut names: HashMap<String, usize> = HashMap::new();
+    let mut surf_specs: Vec<(usize, usize)> = Vec::new();
+    let mut distant_specs: Vec<(usize, usize)> = Vec::new();
+    let mut warnings = Vec::new();
+    b.names_at.resize(prims.len(), None);
+    for (i, p) in prims.iter().enumerate() {
+        let lookup =
+            |name: &str, names: &HashMap<String, usize>| -> Result<Option<usize>, SceneError> {
+                if name == radscene::VOID_ID {
+                    Ok(None)
+                } else {
+                    names.get(name).copied().map(Some).ok_or_else(|| {
+                        located(
+                            &p.loc,
+                            format!("undefined modifier '{name}' for '{}'", p.ident),
+                        )
+                    })
+                }
+            };
+        if p.is_alias() {
+            let target = p.alias_target().unwrap_or("");
+            let t = *names.get(target).ok_or_else(|| {
+                located(
+                    &p.loc,
+                    format!("alias '{}' refers to undefined '{target}'", p.ident),
+                )
+            })?;
+            let tnode = b.nodes[t];
+            let same_mod = p.modifier == radscene::INHERIT_MOD
+                || tnode.modifier.map(|m| prims[b.nodes[m].src].ident.as_str())
+                    == Some(p.modifier.as_str())
+                || (tnode.modifier.is_none() && p.modifier == radscene::VOID_ID);
+            if same_mod {
+                names.insert(p.ident.clone(), t);
+            } else {
+                let m = lookup(&p.modifier, &names)?;
+                b.nodes.push(Node {
+                    src: tnode.src,
+                    modifier: m,
+                });
+                names.insert(p.ident.clone(), b.nodes.len() - 1);
+            }
+            continue;
+        }
+        let m = lookup(&p.modifier, &names)?;
+        if radscene::is_surface_type(&p.ptype) {
+            let Some(m) = m else { continue }; // void surfaces are transparent in Radiance
+            match p.ptype.as_str() {
+                "source" => distant_specs.push((i, m)),
+                "instance" | "mesh" => {
+                    return Err(located(&p.loc, format!("surface type '{}' is not supported by the renderer (needs an octree/mesh file)", p.ptype)))
+                }
+                _ => surf_specs.push((i, m)),
+            }
+        } else {
+            b.nodes.push(Node {
+                src: i,
+                modifier: m,
+            });
+            names.insert(p.ident.clone(), b.nodes.len() - 1);
+            if matches!(p.ptype.as_str(), "illum" | "mirror") && !p.sargs.is_empty() {
+                // Their alternate is looked up as defined where they are.
+                b.names_at[i] = Some(names.clone());
+            }
+        }
+    }
+
+    let mut surfaces = Vec::new();
+    for (i, m) in surf_specs {
+        let p = &prims[i];
+        let shape = match Shape::from_args(&p.ptype, &p.rargs) {
+            Ok(s) => s,
+            Err(ShapeError::Degenerate(msg)) => {
+                warnings.push(format!("{}: {msg} '{}' skipped", p.loc, p.ident));
+                continue;
+            }
+            Err(ShapeError::Args(msg)) => {
+                return Err(located(&p.loc, format!("{msg} for '{}'", p.ident)))
+            }
+        };
+        let mat = b.material_for(m, p)?;
+        surfaces.push(Surface {
+            shape,
+            mat,
+            ident: p.ident.clone(),
+            loc: p.loc.clone(),
+        });
+    }
+    let mut distant = Vec::new();
+    for (i, m) in distant_specs {
+        let p = &prims[i];
+        if p.rargs.len() != 4 {
+            return Err(located(
+                &p.loc,
+                format!(
+                    "source '{}' needs 4 real arguments (direction, angle), found {}",
+                    p.ident,
+                    p.rargs.len()
+                ),
+            ));
+        }
+        let d = DVec3::new(p.rargs[0], p.rargs[1], p.rargs[2]);
+        if !(d.length() > 0.0) || !(p.rargs[3] > 0.0) {
+            warnings.push(format!(
+                "{}: source '{}' with zero direction or angle skipped",
+                p.loc, p.ident
+            ));
+            continue;
+        }
+        let half = (p.rargs[3] * 0.5).to_radians().min(std::f64::consts::PI);
+        let mat = b.material_for(m, p)?;
+        let kind = &b.materials[mat as usize].kind;
+        let sampled = matches!(kind, MatKind::Light { color } | MatKind::Illum { color, .. } | MatKind::Spot { color, .. } if color.max_element() > FTINY);
+        distant.push(Distant {
+            dir: d.normalize(),
+            omega: std::f64::consts::TAU * (1.0 - half.cos()),
+            cos_half: half.cos(),
+            mat,
+            sampled,
+            ident: p.ident.clone(),
+        });
+    }
+    let mut sources = Vec::new();
+    for (k, s) in surfaces.iter().enumerate() {
+        match &b.materials[s.mat as usize].kind {
+            MatKind::Light { color }
+            | MatKind::Illum { color, .. }
+            | MatKind::Spot { color, .. }
+                if color.max_element() > FTINY =>
+            {
+                sources.push(LocalSource {
+                    surface: k as u32,
+                    prox: f64::INFINITY,
+                });
+            }
+            // Radiance tracks a glow as a source only within a positive radius.
+            MatKind::Glow { color, radius } if color.max_element() > FTINY && *radius > FTINY => {
+                sources.push(LocalSource {
+                    surface: k as u32,
+                    prox: *radius,
+                });
+            }
+            _ => {}
+        }
+    }
+    let any_glow = b.materials.iter().any(|m| matches!(m.kind, MatKind::Glow { .. }));
+    if sources.is_empty() && !distant.iter().any(|d| d.sampled) && !any_glow {
+        warnings.push("no light sources found".to_string());
+    }
+    let bounds: Vec<_> = surfaces.iter().map(|s| s.shape.bounds()).collect();
+    let all = bounds
+        .iter()
+        .fold(crate::geom::Aabb::EMPTY, |a, &x| a.union(x));
+    let size = if surfaces.is_empty() {
+        1.0
+    } else {
+        (all.hi - all.lo).length().max(1e-3)
+    };
+    let mut built: Vec<(usize, Arc<dyn Apply>)> = b.patterns.into_iter().collect();
+    built.sort_by_key(|(n, _)| *n);
+    let patterns = built.into_iter().map(|(_, p)| p).collect();
+    let has_sky = distant
+        .iter()
+        .any(|d| matches!(b.materials[d.mat as usize].kind, MatKind::Glow { .. }));
+    let portals = if has_sky {
+        surfaces
+            .iter()
+            .enumerate()
+            .filter(|(_, s)| {
+                matches!(s.shape, Shape::Polygon(_))
+                    && match b.materials[s.mat as usize].kind {
+                        MatKind::Glass { color, .. } => color.max_element() > 1e-15,
+                        MatKind::Dielectric { .. } => true,
+                        MatKind::Trans {
+                            rough,
+                            trans,
+                            tspec,
+                            ..
+                        } => rough * rough <= FTINY && trans * tspec > FTINY,
+                        _ => false,
+                    }
+            })
+            .map(|(i, _)| i as u32)
+            .collect()
+    } else {
+        Vec::new()
+    };
+    Ok(Scene {
+        bvh: Bvh::build(&bounds),
+        surfaces,
+        materials: b.materials,
+        distant,
+        sources,
+        warnings,
+        size,
+        patterns,
+        portals,
+    })
+}
+
+fn v3(r: &[f64]) -> DVec3 {
+    DVec3::new(r[0], r[1], r[2])
+}
+
+impl Builder<'_> {
+    fn pattern(&mut self, node: usize) -> Result<Arc<dyn Apply>, SceneError> {
+        if let Some(p) = self.patterns.get(&node) {
+            return Ok(p.clone());
+        }
+        let prim = &self.prims[self.nodes[node].src];
+        let built: Arc<dyn Apply> =
+            Arc::from(shading::build(prim, self.files).map_err(SceneError)?);
+        self.patterns.insert(node, built.clone());
+        Ok(built)
+    }
+
+    /// The material reached from modifier node `start`, for surface `user`.
+    fn material_for(&mut self, start: usize, user: &Primitive) -> Result<u32, SceneError> {
+        if let Some(&m) = self.mat_of_chain.get(&start) {
+            return Ok(m);
+        }
+        let mut patterns = Vec::new();
+        let mut material: Option<usize> = None;
+        let mut cur = Some(start);
+        let mut steps = 0;
+        while let Some(n) = cur {
+            steps += 1;
+            if steps > 10_000 {
+                return Err(located(
+                    &user.loc,
+                    format!("modifier chain of '{}' does not end", user.ident),
+                ));
+            }
+            let prim = &self.prims[self.nodes[n].src];
+            if shading::is_pattern_type(&prim.ptype) {
+                patterns.push(self.pattern(n)?);
+            } else if material.is_none() {
+                material = Some(n);
+            } else {
+                return Err(located(
+                    &prim.loc,
+                    format!(
+                        "conflicting material '{}' ({}) in the modifier chain of '{}'",
+                        prim.ident, prim.ptype, user.ident
+                    ),
+                ));
+            }
+            cur = self.nodes[n].modifier;
+        }
+        let Some(mnode) = material else {
+            return Err(located(
+                &user.loc,
+                format!(
+                    "'{}' has patterns but no material in its modifier chain",
+                    user.ident
+                ),
+            ));
+        };
+        let kind = self.kind(mnode)?;
+        let prim = &self.prims[self.nodes[mnode].src];
+        self.materials.push(Material {
+            kind,
+            patterns,
+            ident: prim.ident.clone(),
+            loc: prim.loc.clone(),
+        });
+        let id = (self.materials.len() - 1) as u32;
+        self.mat_of_chain.insert(start, id);
+        Ok(id)
+    }
+
+    fn alt(&mut self, mnode: usize) -> Result<Alt, SceneError> {
+        let src = self.nodes[mnode].src;
+        let p = &self.prims[src];
+        let Some(name) = p.sargs.first() else {
+            return Ok(Alt::None);
+        };
+        if name == radscene::VOID_ID {
+            return Ok(Alt::Void);
+        }
+        let node = self.names_at[src]
+            .as_ref()
+            .and_then(|m| m.get(name))
+            .copied();
+        let node = node.ok_or_else(|| {
+            located(
+                &p.loc,
+                format!("undefined alternate material '{name}' for '{}'", p.ident),
+            )
+        })?;
+        Ok(Alt::Mat(self.material_for(node, p)?))
+    }
+
+    fn kind(&mut self, mnode: usize) -> Result<MatKind, SceneError> {
+        let p = &self.prims[self.nodes[mnode].src];
+        let r = &p.rargs;
+        let want = |n: &[usize]| -> Result<(), SceneError> {
+            if n.contains(&r.len()) {
+                Ok(())
+            } else {
+                let n: Vec<String> = n.iter().map(|x| x.to_string()).collect();
+                Err(located(
+                    &p.loc,
+                    format!(
+                        "{} '{}' needs {} real arguments, found {}",
+                        p.ptype,
+                        p.ident,
+                        n.join(" or "),
+                        r.len()
+                    ),
+                ))
+            }
+        };
+        let max_s = |n: usize| -> Result<(), SceneError> {
+            if p.sargs.len() > n {
+                Err(located(
+                    &p.loc,
+                    format!(
+                        "{} '{}' takes at most {n} string arguments, found {}",
+                        p.ptype,
+                        p.ident,
+                        p.sargs.len()
+                    ),
+                ))
+            } else {
+                Ok(())
+            }
+        };
+        Ok(match p.ptype.as_str() {
+            "plastic" | "metal" => {
+                want(&[5])?;
+                MatKind::Normal {
+                    metal: p.ptype == "metal",
+                    color: v3(r),
+                    spec: r[3],
+                    rough: r[4],
+                }
+            }
+            "trans" => {
+                want(&[7])?;
+                MatKind::Trans {
+                    color: v3(r),
+                    spec: r[3],
+                    rough: r[4],
+                    trans: r[5],
+                    tspec: r[6],
+                }
+            }
+            "glass" => {
+                want(&[3, 4])?;
+                MatKind::Glass {
+                    color: v3(r),
+                    rindex: if r.len() == 4 { r[3] } else { 1.52 },
+                }
+            }
+            "dielectric" => {
+                want(&[5])?;
+                // Radiance: n + Hartmann constant / MLAMBDA (550 nm).
+                MatKind::Dielectric {
+                    color: v3(r),
+                    nratio: r[3] + r[4] / 550.0,
+                }
+            }
+            "mirror" => {
+                want(&[3])?;
+                max_s(1)?;
+                let color = v3(r);
+                MatKind::Mirror {
+                    color,
+                    alt: self.alt(mnode)?,
+                }
+            }
+            "light" => {
+                want(&[3])?;
+                MatKind::Light { color: v3(r) }
+            }
+            "glow" => {
+                want(&[4])?;
+                MatKind::Glow {
+                    color: v3(r),
+                    radius: r[3],
+                }
+            }
+            "illum" => {
+                want(&[3])?;
+                max_s(1)?;
+                let color = v3(r);
+                MatKind::Illum {
+                    color,
+                    alt: self.alt(mnode)?,
+                }
+            }
+            "spotlight" => {
+                want(&[7])?;
+                let aim = DVec3::new(r[4], r[5], r[6]);
+                if !(aim.length() > 0.0) {
+                    return Err(located(
+                        &p.loc,
+                        format!("spotlight '{}' has a zero direction", p.ident),
+                    ));
+                }
+                MatKind::Spot {
+                    color: v3(r),
+                    cos_half: (r[3] * 0.5).to_radians().cos(),
+                    aim: aim.normalize(),
+                }
+            }
+            other => {
+                return Err(located(
+                    &p.loc,
+                    format!(
+                        "material type '{other}' ('{}') is not supported by the renderer",
+                        p.ident
+                    ),
+                ))
+            }
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn scene(text: &str) -> Result<Scene, SceneError> {
+        let prims = radscene::parse_str(text, "s.rad").map_err(|e| SceneError(e.to_string()))?;
+        build(&prims, &PatternFiles::with_path(vec![]))
+    }
+
+    #[test]
+    fn resolves_materials_and_sources() {
+        let s = scene(
+            "void plastic wall 0 0 5 .5 .5 .5 0 0\nvoid light lamp 0 0 3 10 10 10\nvoid glow g 0 0 4 1 1 1 0\n\
+             wall polygon f 0 0 12 0 0 0 1 0 0 1 1 0 0 1 0\nlamp sphere bulb 0 0 4 0 0 2 .1\n\
+             g source sky 0 0 4 0 0 1 180\nlamp source sun 0 0 4 0 0 1 .5\n",
+        )
+        .unwrap();
+        assert_eq!(s.surfaces.len(), 2);
+        assert_eq!(s.sources.len(), 1);
+        assert_eq!(s.distant.len(), 2);
+        assert!(!s.distant[0].sampled && s.distant[1].sampled);
+        assert!((s.distant[0].omega - std::f64::consts::TAU).abs() < 1e-12);
+        assert_eq!(s.materials.len(), 3);
+    }
+
+    #[test]
+    fn unused_unsupported_modifiers_are_not_built() {
+        let s =
+            scene("void BSDF b 0 0 0\nvoid plastic p 0 0 5 1 1 1 0 0\np sphere s 0 0 4 0 0 0 1\n")
+                .unwrap();
+        assert_eq!(s.materials.len(), 1);
+    }
+
+    #[test]
+    fn errors_name_type_file_and_line() {
+        let e = scene("void plastic2 p 0 0 0\np sphere s 0 0 4 0 0 0 1\n")
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(
+            e,
+            "s.rad:1:1: material type 'plastic2' ('p') is not supported by the renderer"
+        );
+        let e = scene("void plastic p 0 0 4 1 1 1 0\np sphere s 0 0 4 0 0 0 1\n")
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(e, "s.rad:1:1: plastic 'p' needs 5 real arguments, found 4");
+        let e = scene("q sphere s 0 0 4 0 0 0 1\n")
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(e, "s.rad:1:1: undefined modifier 'q' for 's'");
+        let e = scene("void plastic p 0 0 5 1 1 1 0 0\np sphere s 0 0 3 0 0 0\n")
+            .err()
+            .unwrap()
+            .to_string();
+        assert_eq!(
+            e,
+            "s.rad:2:1: sphere needs 4 real arguments, found 3 for 's'"
+        );
+    }
+
+    #[test]
+    fn degenerate_polygons_are_counted_warnings() {
+        let s = scene("void light l 0 0 3 1 1 1\nl sphere lamp 0 0 4 0 0 5 1\nvoid plastic p 0 0 5 1 1 1 0 0\np polygon flat 0 0 9 0 0 0 1 1 1 2 2 2\n")
+            .unwrap();
+        assert_eq!(s.surfaces.len(), 1);
+        assert_eq!(
+            s.warnings,
+            vec!["s.rad:4:1: degenerate polygon (zero area) 'flat' skipped"]
+        );
+    }
+
+    #[test]
+    fn a_scene_without_light_says_so() {
+        let s = scene("void plastic p 0 0 5 1 1 1 0 0\np sphere s 0 0 4 0 0 0 1\n").unwrap();
+        assert_eq!(s.warnings, vec!["no light sources found"]);
+    }
+
+    #[test]
+    fn aliases_copy_or_rename() {
+        let s = scene(
+            "void plastic p 0 0 5 .5 .5 .5 0 0\nvoid alias q p\nvoid light l 0 0 3 1 1 1\nl alias lp p\n\
+             q sphere a 0 0 4 0 0 0 1\nl sphere b 0 0 4 5 0 0 1\n",
+        )
+        .unwrap();
+        assert_eq!(s.materials.len(), 2);
+        assert!(matches!(s.materials[0].kind, MatKind::Normal { .. }));
+        // A copy of a plastic modified by a light is two materials in one chain.
+        let e = scene("void plastic p 0 0 5 .5 .5 .5 0 0\nvoid light l 0 0 3 1 1 1\nl alias lp p\nlp sphere b 0 0 4 5 0 0 1\n");
+        assert_eq!(
+            e.err().unwrap().to_string(),
+            "s.rad:2:1: conflicting material 'l' (light) in the modifier chain of 'b'"
+        );
+    }
+}

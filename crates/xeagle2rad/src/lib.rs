@@ -1,1 +1,0 @@
-//! xeagle2rad (under construction in this session)

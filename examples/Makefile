@@ -1,0 +1,92 @@
+# The main job: every example model through the whole toolchain, with the
+# bundled parts only (no Radiance install needed). Also a template for a
+# make-driven project build: each step is one small program, each product a
+# file, so make redoes only what a change needs.
+#
+#   make -C examples BIN=../target/release      (scripts/examples does this)
+#
+# For each MODEL (tree, testroom, reception) it writes into $(OUT)/MODEL/:
+#   MODEL.mog          eagle2mog: the EAGLE ASCII model as MOG
+#   parts.list         mogsplit: one MOG file per material code and kind
+#   parts/*.rad        mogpunch | mogtri | mogshare | mog2rad (polygons),
+#                      mog2rad (everything else)
+#   sky.rad            genrad --emit --scene: the thesis's daylight model
+#   scene.rad          materials + geometry (what rtrace/oconv would read)
+#   sensors.pts        an upward sensor grid at work-plane height
+#   illuminance.txt    radtrace --lux: x y z lux per sensor
+#   summary.txt        min / mean / max illuminance, uniformity
+
+BIN       ?= ../target/release
+OUT       ?= ../out
+MODELS    ?= tree testroom reception
+MATERIALS ?= materials.rad
+# rendering settings (rtrace spelling): -ab bounces, -ad hemisphere samples
+RENDER    ?= -ab 3 -ad 512 -lw 0.001
+# sensor grid spacing (m) and height above the model's floor (m)
+GRID      ?= 0.5
+WORKPLANE ?= 0.85
+
+# The skies of the thesis: section 5.2.1 / 7.2.1 (4 March 11:00, clear,
+# turbidity 2.75, Perez) and 7.4 (4 June 11:00, overcast, turbidity -4.5).
+PERTH          = -a -31.95 -o -115.85 -m -120
+SKY_tree      ?= 3 4 11 $(PERTH) -t 2.75
+SKY_testroom  ?= 3 4 11 $(PERTH) -t 2.75 -O 0
+SKY_reception ?= 6 4 11 -c $(PERTH) -t -4.5 -O 0
+# The test room's 8 x 8 grid of section 7.2.1: cell centres 0.25 .. 3.75 m.
+GRID_testroom ?= 0.5
+
+export RAYPATH := .:$(abspath ../libraries)
+
+.SECONDEXPANSION:
+.DELETE_ON_ERROR:
+.SECONDARY:
+.PHONY: all clean
+all: $(MODELS:%=$(OUT)/%/summary.txt)
+
+$(OUT)/%.mog: $$(notdir $$*)/$$(notdir $$*).asc
+	@mkdir -p $(@D)
+	$(BIN)/eagle2mog -o $@ $<
+
+$(OUT)/%/parts.list: $(OUT)/%/$$*.mog
+	$(BIN)/mogsplit -d $(@D)/parts $< > $@
+
+# Polygons take the thesis's filter chain; the other kinds go straight to
+# mog2rad (section 5.2.1).
+$(OUT)/%/geometry.rad: $(OUT)/%/parts.list $(MATERIALS)
+	@: > $@.tmp
+	@for f in $$(cat $<); do \
+	  case $$f in \
+	    *_polygons.mog) $(BIN)/mogpunch $$f | $(BIN)/mogtri | $(BIN)/mogshare | $(BIN)/mog2rad -M $(MATERIALS) ;; \
+	    *) $(BIN)/mog2rad -M $(MATERIALS) $$f ;; \
+	  esac > $${f%.mog}.rad || exit 1; \
+	  cat $${f%.mog}.rad >> $@.tmp; \
+	done
+	@mv $@.tmp $@
+	@echo "geometry: $@"
+
+$(OUT)/%/scene.rad: $(MATERIALS) $(OUT)/%/geometry.rad
+	cat $^ > $@
+
+$(OUT)/%/sky.rad:
+	@mkdir -p $(@D)
+	$(BIN)/genrad $(SKY_$*) --emit --scene --output $@
+
+# A grid over the model's extent (moginfo --json bbox), at work-plane height
+# above its lowest point, looking up.
+$(OUT)/%/sensors.pts: $(OUT)/%/$$*.mog
+	$(BIN)/moginfo --json $< | python3 -c 'import json,sys; b=json.load(sys.stdin)["bbox"]; print(*b["min"], *b["max"])' \
+	| awk -v g=$(or $(GRID_$*),$(GRID)) -v h=$(WORKPLANE) '{ \
+	    for (y = $$2 + g/2; y < $$5; y += g) for (x = $$1 + g/2; x < $$4; x += g) \
+	      printf "%.6g %.6g %.6g 0 0 1\n", x, y, $$3 + h }' > $@
+
+$(OUT)/%/illuminance.txt: $(OUT)/%/scene.rad $(OUT)/%/sky.rad $(OUT)/%/sensors.pts
+	$(BIN)/radtrace --lux $(RENDER) $(OUT)/$*/scene.rad $(OUT)/$*/sky.rad < $(OUT)/$*/sensors.pts \
+	| paste -d ' ' $(OUT)/$*/sensors.pts - | awk '{ print $$1, $$2, $$3, $$7 }' > $@
+
+$(OUT)/%/summary.txt: $(OUT)/%/illuminance.txt
+	awk -v m=$* '{ e = $$4; s += e; n++; if (n == 1 || e < lo) lo = e; if (n == 1 || e > hi) hi = e } \
+	  END { printf "%s: %d sensors, illuminance min %.1f mean %.1f max %.1f lux, uniformity %.2f\n", \
+	        m, n, lo, s/n, hi, (s > 0 ? lo/(s/n) : 0) }' $< | tee $@
+
+clean:
+	rm -rf $(OUT)
