@@ -133,3 +133,22 @@ fn every_filter_output_is_valid_input_to_every_filter() {
     assert!((aa - ba).abs() <= 1e-9 * aa, "area {aa} became {ba}");
     assert_eq!(a["bbox"], b["bbox"], "bbox changed");
 }
+
+#[test]
+fn badly_non_planar_obj_faces_go_through_obj2mog_and_mogtri() {
+    // Issue 3: a twisted quad, a saddle hexagon and a warped star (real
+    // n-gons far from planar) triangulate without an error or a NaN, and
+    // mog2rad then accepts every triangle.
+    program("obj2mog");
+    let dir = tempfile::tempdir().unwrap();
+    let obj = workspace_root().join("crates/obj2mog/tests/data/nonplanar.obj");
+    let (code, out, err) = shell(&format!("obj2mog '{}' | mogtri | tee t.mog | mog2rad", obj.display()), dir.path());
+    assert_eq!(code, 0, "{err}");
+    let lower = out.to_lowercase();
+    assert!(!lower.contains("nan") && !lower.contains("inf"), "non-finite number in:\n{out}");
+    let polygons = out.lines().filter(|l| l.split_whitespace().nth(1) == Some("polygon")).count();
+    // n-gons give n - 2 triangles: 2 + 4 + 8.
+    assert_eq!(polygons, 14, "expected every face triangulated");
+    let (code, _, err) = shell("mogcheck t.mog", dir.path());
+    assert_eq!(code, 0, "mogcheck on mogtri's output: {err}");
+}

@@ -331,11 +331,44 @@ pub fn parse_args<A: clap::Parser>() -> A {
 
 /// Renders a man page (roff) for a clap command; used by the man-page
 /// generator and the freshness check in CI.
+///
+/// clap_mangen files the `after_help` text under EXTRA; every program's
+/// after_help is its EXAMPLES, so the section is named so. EXIT STATUS and
+/// SEE ALSO are the same for every program and added here, so no program
+/// can forget them.
 pub fn man_page(cmd: clap::Command) -> Result<Vec<u8>, io::Error> {
+    let name = cmd.get_name().to_string();
     let mut out = Vec::new();
     clap_mangen::Man::new(cmd).render(&mut out)?;
-    Ok(out)
+    let text = String::from_utf8(out).map_err(|e| io::Error::new(io::ErrorKind::InvalidData, e))?;
+    let text = text.replace(".SH EXTRA\nEXAMPLES:\n", ".SH EXAMPLES\n").replace(".SH EXTRA\n", ".SH EXAMPLES\n");
+    let mut page = String::with_capacity(text.len() + 1024);
+    let tail = match text.find(".SH VERSION") {
+        Some(i) => {
+            page.push_str(&text[..i]);
+            &text[i..]
+        }
+        None => {
+            page.push_str(&text);
+            ""
+        }
+    };
+    page.push_str(".SH \"EXIT STATUS\"\n");
+    page.push_str("0 on success (a closed output pipe counts as success), 1 for bad input, 2 for bad usage.\n");
+    page.push_str("Diagnostics go to standard error as \\fIprog\\fR: \\fIfile\\fR:\\fIline\\fR:\\fIcol\\fR: \\fImessage\\fR.\n");
+    page.push_str(".SH \"SEE ALSO\"\n");
+    let see: Vec<String> = PROGRAMS.iter().filter(|p| **p != name).map(|p| format!("\\fB{p}\\fR(1)")).collect();
+    page.push_str(&see.join(", "));
+    page.push_str(",\n\\fBoconv\\fR(1), \\fBrtrace\\fR(1), \\fBgensky\\fR(1), \\fBgendaylit\\fR(1), \\fBgenworm\\fR(1), \\fBobj2rad\\fR(1)\n");
+    page.push_str(tail);
+    Ok(page.into_bytes())
 }
+
+/// The toolchain's programs, for SEE ALSO.
+const PROGRAMS: &[&str] = &[
+    "eagle2mog", "obj2mog", "gltf2mog", "mogsplit", "mogpunch", "mogtri", "mogshare", "moginfo", "mogcheck",
+    "mog2rad", "genrad", "radtrace",
+];
 
 #[cfg(test)]
 mod tests {

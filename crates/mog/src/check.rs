@@ -11,7 +11,7 @@
 //!   for a face with holes on the single loop `mog2rad` hands Radiance;
 //! * `invalid-face`: a loop crossing itself or another, a hole outside its
 //!   face or off its plane, coincident loops, a loop touching itself
-//!   (decided exactly by [`crate::geom::punch`]);
+//!   (decided exactly by [`crate::geom::punch()`]);
 //! * `zero-radius`, `zero-length`: pipes, cones, spheres and discs Radiance
 //!   refuses ("illegal radii", "unknown orientation"), radius at most
 //!   `FTINY` = 1e-6 (in metres, the unit `mog2rad` writes);

@@ -2,7 +2,7 @@
 //! material, the bounding box and the total surface area, with every length
 //! converted to metres.
 //!
-//! Streams through [`Flatten`]-style expansion: only definitions are kept,
+//! Streams through [`crate::scene::Flatten`]-style expansion: only definitions are kept,
 //! so a file of any size can be summarised. Counts are of the records in the
 //! stream as written; materials, box and area are of the placed scene
 //! (instances expanded), which is what a renderer sees and what a `.rif`
@@ -95,10 +95,10 @@ pub fn info<R: BufRead>(reader: Reader<R>) -> Result<Info, Error> {
                 placed.clear();
                 b.expand(&p, &mut placed)?;
                 for it in &placed {
-                    add(&mut inf, it, metres);
+                    add(&mut inf, it, metres)?;
                 }
             }
-            Some(it) => add(&mut inf, &it, metres),
+            Some(it) => add(&mut inf, &it, metres)?,
             None => {}
         }
     }
@@ -106,18 +106,37 @@ pub fn info<R: BufRead>(reader: Reader<R>) -> Result<Info, Error> {
     Ok(inf)
 }
 
-fn add(inf: &mut Info, item: &Item, metres: f64) {
-    let Item::Surface(s) = item else { return };
+fn add(inf: &mut Info, item: &Item, metres: f64) -> Result<(), Error> {
+    let Item::Surface(s) = item else {
+        return Ok(());
+    };
     inf.surfaces += 1;
-    *inf.materials.entry(s.material.clone()).or_insert(0) += 1;
-    let e = measure::extent(&s.geometry);
-    if !e.is_empty() {
-        inf.bbox.add_box(&Bbox {
-            min: e.min * metres,
-            max: e.max * metres,
-        });
+    match inf.materials.get_mut(&s.material) {
+        Some(n) => *n += 1,
+        None => {
+            inf.materials.insert(s.material.clone(), 1);
+        }
     }
-    inf.area += measure::area(&s.geometry) * metres * metres;
+    let e = measure::extent(&s.geometry);
+    let area = measure::area(&s.geometry) * metres * metres;
+    let (lo, hi) = (e.min * metres, e.max * metres);
+    // (NaN extents come from infinite radii; compare with the empty box
+    // rather than trust ordering tests on them.)
+    if !area.is_finite() || (e != Bbox::EMPTY && !(lo.is_finite() && hi.is_finite())) {
+        // Legal MOG (1e300 reads back exactly) but beyond what f64 can
+        // measure: an error rather than an infinite or null answer.
+        return Err(Error::Invalid(format!(
+            "{}: '{}' is too large to measure: its extent or area overflows f64; \
+             expected model coordinates and radii (mogcheck reports them)",
+            s.loc,
+            s.geometry.to_record().keyword()
+        )));
+    }
+    if !e.is_empty() {
+        inf.bbox.add_box(&Bbox { min: lo, max: hi });
+    }
+    inf.area += area;
+    Ok(())
 }
 
 impl Info {

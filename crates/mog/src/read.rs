@@ -246,9 +246,9 @@ impl<R: BufRead> Reader<R> {
                 )));
             }
             let have = self.toks.len();
-            for i in 0..have.min(nums) {
+            for (i, slot) in buf.iter_mut().enumerate().take(have.min(nums)) {
                 match parse_number(self.tok(i)) {
-                    Ok(x) => buf[i] = x,
+                    Ok(x) => *slot = x,
                     Err(_) if i == 0 => {
                         return Err(self.err_at(
                             0,

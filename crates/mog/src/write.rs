@@ -20,13 +20,52 @@ pub fn fmt_f64(x: f64) -> String {
 }
 
 /// [`fmt_f64`] appended to a string, without allocating.
+///
+/// The text is byte for byte what Rust's `{}` (plain range) or `{:e}`
+/// (outside it) prints, but made by `zmij` (Schubfach): printing numbers is
+/// most of a writer's time and `core::fmt` is several times slower. Both
+/// produce the shortest digits that read back, nearest to the exact value;
+/// zmij's own notation differs only in spelling, which is undone here: it
+/// switches to exponent form at the same bounds (decimal exponent -5..=15),
+/// ends whole numbers in `.0` and writes `e+16` for `e16`. The test
+/// `zmij_text_is_rusts_text` checks the identity on random bit patterns.
 pub fn push_f64(s: &mut String, x: f64) {
-    let a = x.abs();
-    if a == 0.0 || (1e-5..1e16).contains(&a) {
-        let _ = write!(s, "{x}");
-    } else {
-        let _ = write!(s, "{x:e}");
+    if x == 0.0 {
+        // zmij would write `0.0`; Rust writes `0` and `-0`.
+        s.push_str(if x.is_sign_negative() { "-0" } else { "0" });
+        return;
     }
+    if !x.is_finite() {
+        // Not MOG text (the Writer refuses it); keep Rust's spelling.
+        let _ = write!(s, "{x}");
+        return;
+    }
+    let mut buf = zmij::Buffer::new();
+    let t = buf.format_finite(x);
+    if let Some(whole) = t.strip_suffix(".0") {
+        s.push_str(whole);
+    } else if let Some((mant, exp)) = t.split_once("e+") {
+        s.push_str(mant);
+        s.push('e');
+        s.push_str(exp);
+    } else {
+        s.push_str(t);
+    }
+}
+
+/// Appends a vertex index or count without going through `core::fmt`.
+fn push_u64(s: &mut String, mut n: u64) {
+    let mut tmp = [0u8; 20];
+    let mut i = tmp.len();
+    loop {
+        i -= 1;
+        tmp[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    s.push_str(std::str::from_utf8(&tmp[i..]).expect("ascii digits"));
 }
 
 /// Writes records as MOG text.
@@ -260,8 +299,9 @@ pub fn format_record(s: &mut String, rec: &Record) {
         }
         Record::Face(f) => {
             s.push_str("face");
-            for i in &f.indices {
-                let _ = write!(s, " {i}");
+            for &i in &f.indices {
+                s.push(' ');
+                push_u64(s, u64::from(i));
             }
         }
         Record::Define(n) => {
@@ -300,6 +340,47 @@ mod tests {
             assert_eq!(fmt_f64(x), t);
             assert_eq!(t.parse::<f64>().unwrap().to_bits(), x.to_bits());
         }
+    }
+
+    /// The reference spelling: what `push_f64` printed before it used zmij.
+    fn std_text(x: f64) -> String {
+        let a = x.abs();
+        if a == 0.0 || (1e-5..1e16).contains(&a) {
+            format!("{x}")
+        } else {
+            format!("{x:e}")
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn zmij_text_is_rusts_text(bits in proptest::prelude::any::<u64>()) {
+            let x = f64::from_bits(bits);
+            proptest::prop_assume!(x.is_finite());
+            proptest::prop_assert_eq!(fmt_f64(x), std_text(x));
+        }
+
+        #[test]
+        fn zmij_text_is_rusts_text_for_short_decimals(m in -99_999_999i64..99_999_999, e in -30i32..30) {
+            // CAD coordinates: few digits, near the notation bounds too.
+            let x: f64 = format!("{m}e{e}").parse().unwrap();
+            proptest::prop_assert_eq!(fmt_f64(x), std_text(x));
+        }
+    }
+
+    #[test]
+    fn zmij_text_at_the_notation_bounds() {
+        for x in [
+            1e-5, 9.999999999999999e-6, 1e16, 9999999999999998.0, 1e15, 123456789012345680.0,
+            f64::MAX, f64::MIN_POSITIVE, 5e-324, -5e-324, 1e22, 1e23, 0.3, 2.0f64.powi(60),
+        ] {
+            assert_eq!(fmt_f64(x), std_text(x), "{x:e}");
+            assert_eq!(fmt_f64(-x), std_text(-x), "{x:e}");
+        }
+        let mut s = String::new();
+        push_u64(&mut s, 0);
+        push_u64(&mut s, 4294967295);
+        assert_eq!(s, "04294967295");
     }
 
     #[test]

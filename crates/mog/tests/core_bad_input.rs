@@ -199,3 +199,53 @@ fn a_broken_pipe_is_quiet_success() {
         String::from_utf8_lossy(&out.stderr)
     );
 }
+
+/// 1e300 and 1e-300 are legal MOG numbers (they read back exactly, and the
+/// filters that only move records pass them through), but every tool that
+/// would compute with them reports them at their record.
+#[test]
+fn extreme_magnitudes_are_located_errors_where_they_cannot_be_used() {
+    let run = |exe: &str, args: &[&str], text: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        fs::write(dir.path().join("in.mog"), text).unwrap();
+        let out = Command::new(exe)
+            .args(args)
+            .current_dir(dir.path())
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8(out.stdout).unwrap(),
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let huge = "mog 1\nobject big\nsphere 0 0 0 1e300\n";
+    let tiny = "mog 1\nobject small\nsphere 0 0 0 1e-300\n";
+    let (code, _, err) = run(env!("CARGO_BIN_EXE_moginfo"), &["in.mog"], huge);
+    assert_eq!(code, Some(1));
+    assert!(
+        err.starts_with("moginfo: in.mog:3:1: 'sphere' is too large to measure"),
+        "{err}"
+    );
+    let (code, out, _) = run(env!("CARGO_BIN_EXE_mogcheck"), &["in.mog"], huge);
+    assert_eq!(code, Some(1));
+    assert!(
+        out.starts_with("in.mog:3:1: error: coordinate '1e300' is beyond 1e12 m"),
+        "{out}"
+    );
+    assert!(
+        out.trim_end().ends_with("[out-of-range] (object 'big')"),
+        "{out}"
+    );
+    let (code, out, _) = run(env!("CARGO_BIN_EXE_mogcheck"), &["in.mog"], tiny);
+    assert_eq!(code, Some(1));
+    assert!(
+        out.starts_with("in.mog:3:1: error: sphere radius '1e-300' is at most Radiance's FTINY"),
+        "{out}"
+    );
+    for text in [huge, tiny] {
+        let (code, out, _) = run(env!("CARGO_BIN_EXE_mogshare"), &["in.mog"], text);
+        assert_eq!(code, Some(0));
+        assert_eq!(out, format!("mog 1\n# mogshare in.mog\n{}", &text[6..]));
+    }
+}

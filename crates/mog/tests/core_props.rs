@@ -206,6 +206,13 @@ fn normal(r: Record) -> Option<Record> {
     }
 }
 
+/// The number of placed surfaces (instances expanded) of a stream.
+fn surfaces(text: &str) -> usize {
+    mog::scene::Flatten::new(Reader::new(text.as_bytes(), "f"))
+        .filter(|i| matches!(i, Ok(mog::scene::Item::Surface(_))))
+        .count()
+}
+
 fn assert_mog(text: &str) {
     if let Err(e) = read(text) {
         panic!("not valid MOG: {e}\n{text}");
@@ -262,11 +269,16 @@ proptest! {
         for n in &names {
             let t = std::fs::read_to_string(n).unwrap();
             assert_mog(&t);
-            placed += mog::info::info(Reader::new(t.as_bytes(), "part")).unwrap().surfaces;
+            placed += surfaces(&t);
         }
         // Splitting loses and duplicates nothing.
-        let whole = mog::info::info(r()).unwrap();
-        prop_assert_eq!(placed, whole.surfaces);
+        prop_assert_eq!(placed, surfaces(&text));
+        // moginfo measures or refuses (1e300 radii overflow an area) with a
+        // located error; it never panics nor answers infinity.
+        match mog::info::info(r()) {
+            Ok(i) => prop_assert!(i.area.is_finite() && i.surfaces == placed as u64),
+            Err(e) => prop_assert!(e.to_string().contains("too large to measure"), "{}", e),
+        }
         mog::check::check(r(), |_| Ok(())).unwrap();
     }
 

@@ -240,6 +240,18 @@ pub fn safe_name(object: &str) -> String {
         .collect()
 }
 
+/// Quotes a path for the `sh -c` that runs a `!` line, when it needs it.
+fn sh_quote(a: &str) -> String {
+    if a.chars().all(|c| {
+        c.is_ascii_alphanumeric()
+            || matches!(c, '-' | '_' | '.' | '/' | '+' | ',' | ':' | '=' | '@' | '%')
+    }) {
+        a.to_string()
+    } else {
+        format!("'{}'", a.replace('\'', r"'\''"))
+    }
+}
+
 fn inherit_alias(def: &str) -> String {
     format!("mog2rad:inherit:{}", safe_name(def))
 }
@@ -1051,7 +1063,11 @@ impl<'a> State<'a> {
         let reference = if defs.reference.is_empty() {
             file_name.clone()
         } else {
-            format!("{}/{}", defs.reference.trim_end_matches('/'), file_name)
+            sh_quote(&format!(
+                "{}/{}",
+                defs.reference.trim_end_matches('/'),
+                file_name
+            ))
         };
         std::fs::create_dir_all(&defs.dir).map_err(|e| {
             Error::Input(format!(
@@ -1291,6 +1307,13 @@ mod tests {
         assert!(
             (s - 3.0).abs() < 1e-15 && (q - rot(10.0, 20.0, 30.0)).abs_diff_eq(DMat3::ZERO, 1e-15)
         );
+    }
+
+    #[test]
+    fn paths_in_commands_are_quoted_for_sh() {
+        assert_eq!(sh_quote("defs/chair.rad"), "defs/chair.rad");
+        assert_eq!(sh_quote("my defs/chair.rad"), "'my defs/chair.rad'");
+        assert_eq!(sh_quote("it's/a.rad"), r"'it'\''s/a.rad'");
     }
 
     #[test]

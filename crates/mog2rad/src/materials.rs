@@ -13,9 +13,9 @@
 //! what it names; a mixture (`mixfunc`, ...) is opaque only when both of its
 //! materials are.
 //!
-//! This is a small reader of Radiance primitive syntax of our own: the
-//! shared scene parser (`radscene`) was still being written when this was,
-//! and a material table needs only names, types and string arguments.
+//! The file is read with the workspace's Radiance scene parser
+//! (`radscene`), so its syntax, quoting, `!command` lines and type names are
+//! exactly those `oconv` accepts.
 
 use std::collections::BTreeMap;
 
@@ -63,26 +63,6 @@ const NON_OPAQUE: &[&str] = &[
     "direct2",
 ];
 const MIXTURES: &[&str] = &["mixfunc", "mixdata", "mixtext", "mixpict"];
-const MODIFIERS_NOT_MATERIALS: &[&str] = &[
-    "texfunc",
-    "texdata",
-    "brightfunc",
-    "brightdata",
-    "brighttext",
-    "colorpict",
-    "colorfunc",
-    "colordata",
-    "colortext",
-    "spectrum",
-    "specfile",
-    "specfunc",
-    "specdata",
-    "specpict",
-];
-const SURFACES: &[&str] = &[
-    "polygon", "cone", "sphere", "ring", "cylinder", "instance", "cup", "bubble", "tube", "mesh",
-    "source",
-];
 
 /// How a material code resolves.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -94,78 +74,21 @@ pub enum Opacity {
 
 impl Materials {
     /// Reads Radiance primitives from `text`; `file` names it in messages.
+    /// Surfaces in the file are allowed (a lamp's geometry) and ignored.
     pub fn parse(text: &str, file: &str) -> Result<Materials, String> {
-        let toks = tokens(text, file)?;
+        let prims = radscene::parse_str(text, file).map_err(|e| e.to_string())?;
         let mut m = Materials::default();
-        let mut i = 0;
-        let take = |i: &mut usize, what: &str| -> Result<(String, u32, u32), String> {
-            let t = toks
-                .get(*i)
-                .cloned()
-                .ok_or_else(|| format!("{file}: unexpected end of file; expected {what}"))?;
-            *i += 1;
-            Ok(t)
-        };
-        let count = |i: &mut usize, what: &str| -> Result<usize, String> {
-            let (t, l, c) = take(i, what)?;
-            t.parse::<usize>()
-                .map_err(|_| format!("{file}:{l}:{c}: expected {what}, found '{t}'"))
-        };
-        while i < toks.len() {
-            let (modifier, l, c) = take(&mut i, "a modifier")?;
-            let (typ, tl, tc) = take(&mut i, "a type")?;
-            let (name, _, _) = take(&mut i, "an identifier")?;
-            let loc = format!("{file}:{l}:{c}");
-            if typ == "alias" {
-                let (target, _, _) = take(&mut i, "the aliased modifier")?;
-                m.defs.insert(
-                    name,
-                    MaterialDef {
-                        modifier,
-                        typ,
-                        strings: vec![target],
-                        loc,
-                    },
-                );
+        for p in prims {
+            if radscene::is_surface_type(&p.ptype) {
                 continue;
             }
-            let known = OPAQUE.contains(&typ.as_str())
-                || NON_OPAQUE.contains(&typ.as_str())
-                || MIXTURES.contains(&typ.as_str())
-                || MODIFIERS_NOT_MATERIALS.contains(&typ.as_str())
-                || SURFACES.contains(&typ.as_str());
-            if !known {
-                return Err(format!(
-                    "{file}:{tl}:{tc}: unknown Radiance type '{typ}'; expected a primitive type"
-                ));
-            }
-            let ns = count(&mut i, "the number of string arguments")?;
-            let mut strings = Vec::with_capacity(ns);
-            for _ in 0..ns {
-                strings.push(take(&mut i, "a string argument")?.0);
-            }
-            let ni = count(&mut i, "the number of integer arguments")?;
-            for _ in 0..ni {
-                take(&mut i, "an integer argument")?;
-            }
-            let nr = count(&mut i, "the number of real arguments")?;
-            for _ in 0..nr {
-                let (t, l, c) = take(&mut i, "a real argument")?;
-                t.parse::<f64>().map_err(|_| {
-                    format!("{file}:{l}:{c}: expected a real argument, found '{t}'")
-                })?;
-            }
-            if !SURFACES.contains(&typ.as_str()) {
-                m.defs.insert(
-                    name,
-                    MaterialDef {
-                        modifier,
-                        typ,
-                        strings,
-                        loc,
-                    },
-                );
-            }
+            let def = MaterialDef {
+                modifier: p.modifier,
+                typ: p.ptype,
+                strings: p.sargs,
+                loc: p.loc.to_string(),
+            };
+            m.defs.insert(p.ident, def);
         }
         Ok(m)
     }
@@ -218,48 +141,6 @@ impl Materials {
     }
 }
 
-/// Radiance's word splitting: white space, `#` comments to the end of the
-/// line (at the start of a primitive), and double-quoted words.
-fn tokens(text: &str, file: &str) -> Result<Vec<(String, u32, u32)>, String> {
-    let mut out = Vec::new();
-    for (ln, line) in text.lines().enumerate() {
-        let ln = ln as u32 + 1;
-        let trimmed = line.trim_start();
-        if trimmed.starts_with('#') {
-            continue;
-        }
-        if trimmed.starts_with('!') {
-            let col = (line.len() - trimmed.len()) as u32 + 1;
-            return Err(format!(
-                "{file}:{ln}:{col}: command '{trimmed}' in a material file; expected plain primitives (expand it first, e.g. with xform -e)"
-            ));
-        }
-        let b = line.as_bytes();
-        let mut k = 0;
-        while k < b.len() {
-            if b[k].is_ascii_whitespace() {
-                k += 1;
-                continue;
-            }
-            let start = k;
-            if b[k] == b'"' {
-                k += 1;
-                while k < b.len() && b[k] != b'"' {
-                    k += 1;
-                }
-                out.push((line[start + 1..k].to_string(), ln, start as u32 + 1));
-                k += 1;
-            } else {
-                while k < b.len() && !b[k].is_ascii_whitespace() {
-                    k += 1;
-                }
-                out.push((line[start..k].to_string(), ln, start as u32 + 1));
-            }
-        }
-    }
-    Ok(out)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -290,17 +171,10 @@ red polygon p 0 0 9 0 0 0 1 0 0 0 1 0\n";
         let e = Materials::parse("void plastic red\n0\n0\nfive 1 2 3 4 5\n", "x.mat").unwrap_err();
         assert_eq!(
             e,
-            "x.mat:4:1: expected the number of real arguments, found 'five'"
+            "x.mat:4:1: expected the number of real arguments for 'red', found 'five'"
         );
         let e = Materials::parse("void plastik red 0 0 0\n", "x.mat").unwrap_err();
-        assert!(
-            e.starts_with("x.mat:1:6: unknown Radiance type 'plastik'"),
-            "{e}"
-        );
-        let e = Materials::parse("  !genbox a b 1 1 1\n", "x.mat").unwrap_err();
-        assert!(e.starts_with("x.mat:1:3: command"), "{e}");
-        assert!(Materials::parse("void plastic red 0 0 5 1 1\n", "x.mat")
-            .unwrap_err()
-            .contains("end of file"));
+        assert!(e.starts_with("x.mat:1:") && e.contains("plastik"), "{e}");
+        assert!(Materials::parse("void plastic red 0 0 5 1 1\n", "x.mat").is_err());
     }
 }

@@ -333,7 +333,10 @@ pub fn build(prims: &[Primitive], files: &PatternFiles) -> Result<Scene, SceneEr
             _ => {}
         }
     }
-    let any_glow = b.materials.iter().any(|m| matches!(m.kind, MatKind::Glow { .. }));
+    let any_glow = b
+        .materials
+        .iter()
+        .any(|m| matches!(m.kind, MatKind::Glow { .. }));
     if sources.is_empty() && !distant.iter().any(|d| d.sampled) && !any_glow {
         warnings.push("no light sources found".to_string());
     }

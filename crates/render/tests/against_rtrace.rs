@@ -156,3 +156,39 @@ fn pure_specular_paths_match_rtrace() {
     let b = theirs(&rad, dir.path(), scene, rays, &["-ab", "0"]);
     compare("specular", &a, &b, 0.002, 1e-6);
 }
+
+#[test]
+fn patterns_in_modifier_chains_match_rtrace() {
+    // A colorfunc sky seen in a mirror whose normal a texfunc perturbs, and
+    // a brightfunc-dimmed plastic under the sun: deterministic in both.
+    let Some(rad) = testkit::radiance() else {
+        return;
+    };
+    let dir = tempfile::tempdir().unwrap();
+    let cal = dir.path().join("p.cal");
+    std::fs::write(
+        &cal,
+        "skr = 1 + Dz; skg = 2 - Dy; skb = 1 + Dx*Dx;\n\
+         xp = 0.05*sin(Py*7); yp = 0.03*cos(Px*5); zp = 0;\n\
+         dim = if(Px - 3, 0.25, 1);\n",
+    )
+    .unwrap();
+    let c = cal.display();
+    let scene = format!(
+        "{SUN}void colorfunc skyc 4 skr skg skb {c} 0 0\nskyc glow skyg 0 0 4 1 1 1 0\nskyg source sky 0 0 4 0 0 1 180\n\
+         void texfunc wavy 4 xp yp zp {c} 0 0\nwavy mirror mir 0 0 3 .9 .9 .9\n\
+         mir polygon m 0 0 12 0 0 0  2 0 0  2 2 0  0 2 0\n\
+         void brightfunc dimmer 2 dim {c} 0 0\ndimmer plastic pl 0 0 5 .6 .5 .4 0 0\n\
+         pl polygon f 0 0 12 2 0 0  5 0 0  5 2 0  2 2 0\n"
+    );
+    let rays = "0.5 0.5 2 0 0 -1\n1.3 1.1 2 0.2 0.1 -1\n2.5 1 2 0 0 -1\n4 1 2 0 0 -1\n";
+    let a = ours(
+        dir.path(),
+        &scene,
+        rays,
+        Quantity::Radiance,
+        Options::default(),
+    );
+    let b = theirs(&rad, dir.path(), &scene, rays, &["-ab", "0"]);
+    compare("patterns", &a, &b, 0.002, 1e-6);
+}

@@ -14,35 +14,66 @@ use render::trace::Options;
 use std::path::PathBuf;
 
 fn data(name: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name)
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/data")
+        .join(name)
 }
 
 fn check(scene: &str) {
-    let reference = std::fs::read_to_string(data(&format!("{scene}.ref"))).expect("reference file (scripts/bench/render-reference.sh)");
+    let reference = std::fs::read_to_string(data(&format!("{scene}.ref")))
+        .expect("reference file (scripts/bench/render-reference.sh)");
     let header: Vec<&str> = reference.lines().filter(|l| l.starts_with('#')).collect();
-    let refv: Vec<f64> = reference.lines().filter(|l| !l.starts_with('#')).map(|l| l.trim().parse().unwrap()).collect();
+    let refv: Vec<f64> = reference
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .map(|l| l.trim().parse().unwrap())
+        .collect();
     let pts = std::fs::read_to_string(data(&format!("{scene}.pts"))).unwrap();
     assert_eq!(refv.len(), pts.lines().count());
     let picked: Vec<usize> = (0..refv.len()).step_by(4).collect();
-    let rays: String = picked.iter().map(|&i| format!("{}\n", pts.lines().nth(i).unwrap())).collect();
+    let rays: String = picked
+        .iter()
+        .map(|&i| format!("{}\n", pts.lines().nth(i).unwrap()))
+        .collect();
     let cfg = Config {
         files: vec![data(&format!("{scene}.rad"))],
-        options: Options { ab: 8, ad: 1024, ..Options::default() },
+        options: Options {
+            ab: 8,
+            ad: 1024,
+            ..Options::default()
+        },
         quantity: Quantity::Lux,
         chunk: 64,
         threads: None,
     };
     let mut out = Vec::new();
     run::run(&cfg, &mut rays.as_bytes(), "rays", &mut out).unwrap();
-    let ours: Vec<f64> = String::from_utf8(out).unwrap().lines().map(|l| l.parse().unwrap()).collect();
+    let ours: Vec<f64> = String::from_utf8(out)
+        .unwrap()
+        .lines()
+        .map(|l| l.parse().unwrap())
+        .collect();
     let mut sum = 0.0;
     for (k, &i) in picked.iter().enumerate() {
         let d = ours[k] / refv[i] - 1.0;
-        assert!(d.abs() < 0.06, "{scene} sensor {i}: ours {} lux, rtrace {} lux ({:+.1} %)\n{}", ours[k], refv[i], 100.0 * d, header.join("\n"));
+        assert!(
+            d.abs() < 0.06,
+            "{scene} sensor {i}: ours {} lux, rtrace {} lux ({:+.1} %)\n{}",
+            ours[k],
+            refv[i],
+            100.0 * d,
+            header.join("\n")
+        );
         sum += d * d;
     }
     let rms = (sum / picked.len() as f64).sqrt();
-    assert!(rms < 0.03, "{scene}: RMS relative difference {:.2} % over {} sensors\n{}", 100.0 * rms, picked.len(), header.join("\n"));
+    assert!(
+        rms < 0.03,
+        "{scene}: RMS relative difference {:.2} % over {} sensors\n{}",
+        100.0 * rms,
+        picked.len(),
+        header.join("\n")
+    );
 }
 
 fn with_raypath() {

@@ -82,6 +82,15 @@ fn run(args: &Args) -> Result<(), Failure> {
             max_vertices: args.max_vertices,
         };
         let st = mog::share::share(reader, &mut w, &opts).map_err(common::failure)?;
+        if st.with_holes > 0 {
+            warnings.warn(
+                "holes",
+                &format!(
+                    "{name}: {} polygons with holes passed through unshared (a face has no holes: run mogtri or mogpunch --keyhole first)",
+                    st.with_holes
+                ),
+            )?;
+        }
         if st.collapsed > 0 {
             warnings.warn(
                 "collapsed",

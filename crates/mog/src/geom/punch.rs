@@ -16,7 +16,8 @@
 //!   keyholed loop is valid input); two loops sharing an edge are an error,
 //!   and so are contacts that close a ring (two loops touching at two
 //!   points, or a chain of holes from the outer loop back to it), which cut
-//!   the face into pieces;
+//!   the face into pieces; where loops share a point they must only touch
+//!   there, not cross (checked by the angular order of their edges);
 //! * every hole lies inside the outer loop: a hole outside it is an error,
 //!   never silently dropped;
 //! * nesting is by depth: a loop inside one hole (and no deeper) is an
@@ -30,7 +31,7 @@
 //! the face's 2D frame ([`super::Frame`]), so the same input always gives the
 //! same answer and no two answers contradict each other.
 
-use super::predicates::{segment_contact, Contact, P2};
+use super::predicates::{orient2d, segment_contact, Contact, P2};
 use super::{collinear_2d, newell_normal, point_in_loop_2d, signed_area2_2d, Containment, Frame};
 use crate::record::Polygon;
 use glam::DVec3;
@@ -253,6 +254,7 @@ pub(crate) fn check(poly: &Polygon) -> Result<Checked, FaceError> {
         }
     }
     check_edges(&loops, &pts, &verts)?;
+    check_vertex_crossings(&loops, &pts, &verts)?;
     check_touches(&loops, &pts, &verts)?;
     let nesting = nest(&loops, &pts, &verts)?;
     // Build groups: depth 0 and even depths are outer loops, odd are holes.
@@ -358,6 +360,85 @@ fn check_edges(loops: &[Loop], pts: &[P2], verts: &[DVec3]) -> Result<(), FaceEr
                         b,
                         near: verts[e.a],
                     })
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Where loops pass through the same point more than once, each passage's
+/// two edges must be neighbours in the angular order around the point: if
+/// another passage's edges interleave with them, the loops cross there
+/// (segment tests see only shared end points). Exact: directions are
+/// ordered by half-plane and orientation tests.
+fn check_vertex_crossings(loops: &[Loop], pts: &[P2], verts: &[DVec3]) -> Result<(), FaceError> {
+    use std::cmp::Ordering;
+    // (point, loop, prev point, next point) for every passage.
+    let mut at: Vec<(P2, usize, P2, P2)> = Vec::new();
+    for (li, l) in loops.iter().enumerate() {
+        let n = l.idx.len();
+        for k in 0..n {
+            let x = pts[l.idx[k]];
+            at.push((x, li, pts[l.idx[(k + n - 1) % n]], pts[l.idx[(k + 1) % n]]));
+        }
+    }
+    let key = |p: &P2, q: &P2| p[0].total_cmp(&q[0]).then(p[1].total_cmp(&q[1]));
+    at.sort_by(|a, b| key(&a.0, &b.0));
+    let mut start = 0;
+    while start < at.len() {
+        let mut end = start + 1;
+        while end < at.len() && at[end].0 == at[start].0 {
+            end += 1;
+        }
+        let group = &at[start..end];
+        start = end;
+        if group.len() < 2 {
+            continue;
+        }
+        let x = group[0].0;
+        // Angular order of directions about x, counter-clockwise from +x.
+        let half = |p: P2| {
+            if p[1] > x[1] || (p[1] == x[1] && p[0] > x[0]) {
+                0
+            } else {
+                1
+            }
+        };
+        let cmp = |p: P2, q: P2| -> Ordering {
+            half(p).cmp(&half(q)).then_with(|| {
+                0.0.partial_cmp(&orient2d(x, p, q))
+                    .unwrap_or(Ordering::Equal)
+            })
+        };
+        // Strictly inside the counter-clockwise sweep from a to b?
+        let between = |a: P2, b: P2, t: P2| -> bool {
+            let (ab, at_, tb) = (cmp(a, b), cmp(a, t), cmp(t, b));
+            if at_ == Ordering::Equal || tb == Ordering::Equal {
+                return false;
+            }
+            match ab {
+                Ordering::Less => at_ == Ordering::Less && tb == Ordering::Less,
+                _ => at_ == Ordering::Less || tb == Ordering::Less,
+            }
+        };
+        for i in 0..group.len() {
+            for j in i + 1..group.len() {
+                let (_, la, a1, a2) = group[i];
+                let (_, lb, b1, b2) = group[j];
+                if between(a1, a2, b1) != between(a1, a2, b2)
+                    && cmp(b1, a1) != Ordering::Equal
+                    && cmp(b1, a2) != Ordering::Equal
+                    && cmp(b2, a1) != Ordering::Equal
+                    && cmp(b2, a2) != Ordering::Equal
+                {
+                    let near = pts
+                        .iter()
+                        .position(|&q| q == x)
+                        .map(|k| verts[k])
+                        .unwrap_or(verts[0]);
+                    let (a, b) = (loops[la.min(lb)].id, loops[la.max(lb)].id);
+                    return Err(FaceError::Crossing { a, b, near });
                 }
             }
         }
@@ -691,6 +772,19 @@ mod tests {
                 tri((2.0, 1.0), (4.0, 4.0), (3.0, 2.0)),
             ],
         };
+        // A loop passing through one of its own vertices across itself.
+        let eight = Polygon {
+            outer: vec![
+                DVec3::new(0.0, 0.0, 0.0),
+                DVec3::new(2.0, 2.0, 0.0),
+                DVec3::new(5.0, 5.0, 0.0),
+                DVec3::new(5.0, 0.0, 0.0),
+                DVec3::new(2.0, 2.0, 0.0),
+                DVec3::new(0.0, 4.0, 0.0),
+            ],
+            holes: vec![],
+        };
+        assert_eq!(e(eight), "the outer loop crosses itself near (2 2 0)");
         let m = e(cut);
         assert!(m.contains("touch at more than one point"), "{m}");
     }
