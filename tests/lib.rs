@@ -13,7 +13,10 @@ use std::process::{Command, Stdio};
 pub fn bin_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("current exe");
     // target/debug/deps/integration-HASH -> target/debug
-    exe.parent().and_then(Path::parent).expect("target dir").to_path_buf()
+    exe.parent()
+        .and_then(Path::parent)
+        .expect("target dir")
+        .to_path_buf()
 }
 
 /// Path of one of the workspace's programs; panics with a hint when it has
@@ -31,13 +34,23 @@ pub fn program(name: &str) -> PathBuf {
 /// Runs `sh -c script` with the programs' directory first on PATH and the
 /// project's libraries on RAYPATH; returns (status, stdout, stderr).
 pub fn shell(script: &str, dir: &Path) -> (i32, String, String) {
-    let path = format!("{}:{}", bin_dir().display(), std::env::var("PATH").unwrap_or_default());
+    let path = format!(
+        "{}:{}",
+        bin_dir().display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
     let out = Command::new("sh")
         .arg("-c")
         .arg(format!("set -e\n{script}"))
         .current_dir(dir)
         .env("PATH", path)
-        .env("RAYPATH", format!(".:{}", testkit::workspace_root().join("libraries").display()))
+        .env(
+            "RAYPATH",
+            format!(
+                ".:{}",
+                testkit::workspace_root().join("libraries").display()
+            ),
+        )
         .stdin(Stdio::null())
         .output()
         .expect("run sh");

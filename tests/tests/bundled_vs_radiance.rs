@@ -13,7 +13,9 @@ fn tree_illuminance_matches_rtrace() {
     for p in ["eagle2mog", "mog2rad", "genrad", "radtrace"] {
         program(p);
     }
-    let Some(rad) = testkit::radiance() else { return };
+    let Some(rad) = testkit::radiance() else {
+        return;
+    };
     let dir = tempfile::tempdir().unwrap();
     let root = workspace_root();
     let mat = root.join("examples/materials.rad");
@@ -39,18 +41,50 @@ fn tree_illuminance_matches_rtrace() {
     assert_eq!(code, 0, "radtrace: {err}");
 
     let oct = dir.path().join("scene.oct");
-    let out = rad.cmd("oconv").args(["scene.rad", "sky.rad"]).current_dir(dir.path()).output().unwrap();
-    assert!(out.status.success(), "oconv: {}", String::from_utf8_lossy(&out.stderr));
+    let out = rad
+        .cmd("oconv")
+        .args(["scene.rad", "sky.rad"])
+        .current_dir(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "oconv: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     std::fs::write(&oct, &out.stdout).unwrap();
     let mut cmd = rad.cmd("rtrace");
     // The octree names its scene files; rtrace reads them again from here.
     cmd.current_dir(dir.path());
-    cmd.args(["-h", "-I", "-ab", "1", "-ad", "4096", "-aa", "0", "-lw", "1e-4", oct.to_str().unwrap()]);
+    cmd.args([
+        "-h",
+        "-I",
+        "-ab",
+        "1",
+        "-ad",
+        "4096",
+        "-aa",
+        "0",
+        "-lw",
+        "1e-4",
+        oct.to_str().unwrap(),
+    ]);
     // Our sky functions first, so rtrace renders the very sky radtrace does;
     // Radiance's own lib after them for rayinit.cal.
-    cmd.env("RAYPATH", format!(".:{}:{}", root.join("libraries").display(), rad.lib.display()));
+    cmd.env(
+        "RAYPATH",
+        format!(
+            ".:{}:{}",
+            root.join("libraries").display(),
+            rad.lib.display()
+        ),
+    );
     let rt = testkit::run_with_stdin(&mut cmd, Some(sensors.as_bytes()));
-    assert!(rt.status.success(), "rtrace: {}", String::from_utf8_lossy(&rt.stderr));
+    assert!(
+        rt.status.success(),
+        "rtrace: {}",
+        String::from_utf8_lossy(&rt.stderr)
+    );
     let theirs: Vec<f64> = String::from_utf8_lossy(&rt.stdout)
         .lines()
         .map(|l| {
@@ -58,15 +92,25 @@ fn tree_illuminance_matches_rtrace() {
             179.0 * (0.265 * v[0] + 0.670 * v[1] + 0.065 * v[2])
         })
         .collect();
-    let ours: Vec<f64> = ours.lines().map(|l| l.trim().parse().expect("lux number")).collect();
+    let ours: Vec<f64> = ours
+        .lines()
+        .map(|l| l.trim().parse().expect("lux number"))
+        .collect();
     assert_eq!(ours.len(), 6);
     assert_eq!(theirs.len(), 6);
     for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
         // 2 %: the sky's interreflected part (a few percent of the total in
         // the open, most of it in the shadow) is sampled by both.
         let rel = (a - b).abs() / b;
-        assert!(rel <= 0.02, "sensor {i}: radtrace {a:.1} lux, rtrace {b:.1} lux ({:.2} %)", rel * 100.0);
+        assert!(
+            rel <= 0.02,
+            "sensor {i}: radtrace {a:.1} lux, rtrace {b:.1} lux ({:.2} %)",
+            rel * 100.0
+        );
     }
     // The shadow points really are in shadow (less than a third of the open value).
-    assert!(theirs[4] < theirs[0] / 3.0 && theirs[5] < theirs[0] / 3.0, "sensors not shadowed: {theirs:?}");
+    assert!(
+        theirs[4] < theirs[0] / 3.0 && theirs[5] < theirs[0] / 3.0,
+        "sensors not shadowed: {theirs:?}"
+    );
 }

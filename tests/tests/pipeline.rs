@@ -8,7 +8,15 @@ use testkit::workspace_root;
 /// Converts one model the way the main job does and returns the scene file
 /// (materials + geometry) in `dir`.
 fn convert(name: &str, asc: &std::path::Path, dir: &std::path::Path) -> std::path::PathBuf {
-    for p in ["eagle2mog", "mogsplit", "mogpunch", "mogtri", "mogshare", "mog2rad", "moginfo"] {
+    for p in [
+        "eagle2mog",
+        "mogsplit",
+        "mogpunch",
+        "mogtri",
+        "mogshare",
+        "mog2rad",
+        "moginfo",
+    ] {
         program(p);
     }
     let materials = workspace_root().join("examples").join("materials.rad");
@@ -37,7 +45,14 @@ fn moginfo_bbox(mog: &std::path::Path, dir: &std::path::Path) -> [f64; 6] {
     let v: serde_json::Value = serde_json::from_str(&out).expect("moginfo --json is JSON");
     let b = &v["bbox"];
     let g = |k: &str, i: usize| b[k][i].as_f64().expect("bbox number");
-    [g("min", 0), g("max", 0), g("min", 1), g("max", 1), g("min", 2), g("max", 2)]
+    [
+        g("min", 0),
+        g("max", 0),
+        g("min", 1),
+        g("max", 1),
+        g("min", 2),
+        g("max", 2),
+    ]
 }
 
 /// The largest torus deviation any part's header reports (0 without tori).
@@ -45,9 +60,18 @@ fn largest_torus_deviation(parts: &std::path::Path) -> f64 {
     let mut dev = 0.0f64;
     for e in std::fs::read_dir(parts).unwrap().flatten() {
         if e.path().extension().is_some_and(|x| x == "rad") {
-            for line in std::fs::read_to_string(e.path()).unwrap().lines().take_while(|l| l.starts_with('#')) {
+            for line in std::fs::read_to_string(e.path())
+                .unwrap()
+                .lines()
+                .take_while(|l| l.starts_with('#'))
+            {
                 if let Some(rest) = line.split("largest deviation ").nth(1) {
-                    let v: f64 = rest.split_whitespace().next().unwrap().parse().expect("deviation number");
+                    let v: f64 = rest
+                        .split_whitespace()
+                        .next()
+                        .unwrap()
+                        .parse()
+                        .expect("deviation number");
                     dev = dev.max(v);
                 }
             }
@@ -60,8 +84,14 @@ fn largest_torus_deviation(parts: &std::path::Path) -> f64 {
 fn every_example_model_goes_through_the_thesis_pipeline_into_real_radiance() {
     let models = example_models();
     let names: Vec<&str> = models.iter().map(|(n, _)| n.as_str()).collect();
-    assert_eq!(names, ["reception", "testroom", "tree"], "the example models");
-    let Some(rad) = testkit::radiance() else { return };
+    assert_eq!(
+        names,
+        ["reception", "testroom", "tree"],
+        "the example models"
+    );
+    let Some(rad) = testkit::radiance() else {
+        return;
+    };
     for (name, asc) in &models {
         let dir = tempfile::tempdir().unwrap();
         let scene = convert(name, asc, dir.path());
@@ -69,7 +99,10 @@ fn every_example_model_goes_through_the_thesis_pipeline_into_real_radiance() {
         // oconv reads it with no warnings at all.
         let out = rad.cmd("oconv").arg(&scene).output().expect("oconv");
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(out.status.success() && err.trim().is_empty(), "{name}: oconv said:\n{err}");
+        assert!(
+            out.status.success() && err.trim().is_empty(),
+            "{name}: oconv said:\n{err}"
+        );
 
         // getbbox of the Radiance scene is moginfo's bbox of the MOG model.
         // getbbox prints 6 significant digits, so agreement is to half a unit
@@ -79,7 +112,10 @@ fn every_example_model_goes_through_the_thesis_pipeline_into_real_radiance() {
         // discs tilt out by r sin(step/2), which is smaller).
         let torus_dev = largest_torus_deviation(&dir.path().join("parts"));
         let bb = rad.run("getbbox", &["-h", scene.to_str().unwrap()], None);
-        let got: Vec<f64> = bb.split_whitespace().map(|t| t.parse().expect("getbbox number")).collect();
+        let got: Vec<f64> = bb
+            .split_whitespace()
+            .map(|t| t.parse().expect("getbbox number"))
+            .collect();
         assert_eq!(got.len(), 6, "{name}: getbbox printed {bb}");
         let want = moginfo_bbox(&dir.path().join(format!("{name}.mog")), dir.path());
         for i in 0..6 {
@@ -99,13 +135,28 @@ fn tree_splits_into_exactly_the_thesis_files() {
     program("eagle2mog");
     let dir = tempfile::tempdir().unwrap();
     let asc = workspace_root().join("examples/tree/tree.asc");
-    let (code, out, err) = shell(&format!("eagle2mog '{}' | mogsplit", asc.display()), dir.path());
+    let (code, out, err) = shell(
+        &format!("eagle2mog '{}' | mogsplit", asc.display()),
+        dir.path(),
+    );
     assert_eq!(code, 0, "{err}");
-    assert_eq!(out, "00001_polygons.mog\n00001_reducers.mog\n00001_spheres.mog\n");
-    let mut files: Vec<String> =
-        std::fs::read_dir(dir.path()).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+    assert_eq!(
+        out,
+        "00001_polygons.mog\n00001_reducers.mog\n00001_spheres.mog\n"
+    );
+    let mut files: Vec<String> = std::fs::read_dir(dir.path())
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
     files.sort();
-    assert_eq!(files, ["00001_polygons.mog", "00001_reducers.mog", "00001_spheres.mog"]);
+    assert_eq!(
+        files,
+        [
+            "00001_polygons.mog",
+            "00001_reducers.mog",
+            "00001_spheres.mog"
+        ]
+    );
 }
 
 #[test]
@@ -142,11 +193,20 @@ fn badly_non_planar_obj_faces_go_through_obj2mog_and_mogtri() {
     program("obj2mog");
     let dir = tempfile::tempdir().unwrap();
     let obj = workspace_root().join("crates/obj2mog/tests/data/nonplanar.obj");
-    let (code, out, err) = shell(&format!("obj2mog '{}' | mogtri | tee t.mog | mog2rad", obj.display()), dir.path());
+    let (code, out, err) = shell(
+        &format!("obj2mog '{}' | mogtri | tee t.mog | mog2rad", obj.display()),
+        dir.path(),
+    );
     assert_eq!(code, 0, "{err}");
     let lower = out.to_lowercase();
-    assert!(!lower.contains("nan") && !lower.contains("inf"), "non-finite number in:\n{out}");
-    let polygons = out.lines().filter(|l| l.split_whitespace().nth(1) == Some("polygon")).count();
+    assert!(
+        !lower.contains("nan") && !lower.contains("inf"),
+        "non-finite number in:\n{out}"
+    );
+    let polygons = out
+        .lines()
+        .filter(|l| l.split_whitespace().nth(1) == Some("polygon"))
+        .count();
     // n-gons give n - 2 triangles: 2 + 4 + 8.
     assert_eq!(polygons, 14, "expected every face triangulated");
     let (code, _, err) = shell("mogcheck t.mog", dir.path());

@@ -117,10 +117,14 @@ pub fn open_input(path: Option<&Path>) -> Result<(String, Box<dyn BufRead>), Fai
     let name = input_name(path);
     match path {
         Some(p) if p.as_os_str() != "-" => {
-            let f = File::open(p).map_err(|e| Failure::Input(format!("{name}: cannot open: {e}")))?;
+            let f =
+                File::open(p).map_err(|e| Failure::Input(format!("{name}: cannot open: {e}")))?;
             Ok((name, Box::new(BufReader::with_capacity(1 << 16, f))))
         }
-        _ => Ok((name, Box::new(BufReader::with_capacity(1 << 16, io::stdin())))),
+        _ => Ok((
+            name,
+            Box::new(BufReader::with_capacity(1 << 16, io::stdin())),
+        )),
     }
 }
 
@@ -182,7 +186,11 @@ impl Output {
                     .map_err(|e| Failure::from(e.into_error()))?;
                 tmp.as_file().sync_all().ok();
                 tmp.persist(&target).map_err(|e| {
-                    Failure::Input(format!("{}: cannot write output: {}", target.display(), e.error))
+                    Failure::Input(format!(
+                        "{}: cannot write output: {}",
+                        target.display(),
+                        e.error
+                    ))
                 })?;
                 Ok(())
             }
@@ -237,7 +245,8 @@ pub fn provenance_line(prog: &str) -> String {
 pub fn shell_quote(a: &str) -> String {
     let safe = !a.is_empty()
         && a.chars().all(|c| {
-            c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.' | '/' | '+' | ',' | ':' | '=' | '@' | '%')
+            c.is_ascii_alphanumeric()
+                || matches!(c, '-' | '_' | '.' | '/' | '+' | ',' | ':' | '=' | '@' | '%')
         });
     if safe {
         a.to_string()
@@ -259,7 +268,12 @@ pub struct Warnings {
 impl Warnings {
     /// A counter for `prog`; `strict` turns warnings into errors.
     pub fn new(prog: &str, strict: bool) -> Warnings {
-        Warnings { prog: prog.to_string(), strict, shown_per_kind: 3, kinds: Vec::new() }
+        Warnings {
+            prog: prog.to_string(),
+            strict,
+            shown_per_kind: 3,
+            kinds: Vec::new(),
+        }
     }
 
     /// Reports a warning of a kind (a short stable key such as `zero-area`).
@@ -341,7 +355,9 @@ pub fn man_page(cmd: clap::Command) -> Result<Vec<u8>, io::Error> {
     let mut out = Vec::new();
     clap_mangen::Man::new(cmd).render(&mut out)?;
     let text = String::from_utf8(out).map_err(|e| io::Error::new(io::ErrorKind::InvalidData, e))?;
-    let text = text.replace(".SH EXTRA\nEXAMPLES:\n", ".SH EXAMPLES\n").replace(".SH EXTRA\n", ".SH EXAMPLES\n");
+    let text = text
+        .replace(".SH EXTRA\nEXAMPLES:\n", ".SH EXAMPLES\n")
+        .replace(".SH EXTRA\n", ".SH EXAMPLES\n");
     let mut page = String::with_capacity(text.len() + 1024);
     let tail = match text.find(".SH VERSION") {
         Some(i) => {
@@ -357,7 +373,11 @@ pub fn man_page(cmd: clap::Command) -> Result<Vec<u8>, io::Error> {
     page.push_str("0 on success (a closed output pipe counts as success), 1 for bad input, 2 for bad usage.\n");
     page.push_str("Diagnostics go to standard error as \\fIprog\\fR: \\fIfile\\fR:\\fIline\\fR:\\fIcol\\fR: \\fImessage\\fR.\n");
     page.push_str(".SH \"SEE ALSO\"\n");
-    let see: Vec<String> = PROGRAMS.iter().filter(|p| **p != name).map(|p| format!("\\fB{p}\\fR(1)")).collect();
+    let see: Vec<String> = PROGRAMS
+        .iter()
+        .filter(|p| **p != name)
+        .map(|p| format!("\\fB{p}\\fR(1)"))
+        .collect();
     page.push_str(&see.join(", "));
     page.push_str(",\n\\fBoconv\\fR(1), \\fBrtrace\\fR(1), \\fBgensky\\fR(1), \\fBgendaylit\\fR(1), \\fBgenworm\\fR(1), \\fBobj2rad\\fR(1)\n");
     page.push_str(tail);
@@ -366,8 +386,18 @@ pub fn man_page(cmd: clap::Command) -> Result<Vec<u8>, io::Error> {
 
 /// The toolchain's programs, for SEE ALSO.
 const PROGRAMS: &[&str] = &[
-    "eagle2mog", "obj2mog", "gltf2mog", "mogsplit", "mogpunch", "mogtri", "mogshare", "moginfo", "mogcheck",
-    "mog2rad", "genrad", "radtrace",
+    "eagle2mog",
+    "obj2mog",
+    "gltf2mog",
+    "mogsplit",
+    "mogpunch",
+    "mogtri",
+    "mogshare",
+    "moginfo",
+    "mogcheck",
+    "mog2rad",
+    "genrad",
+    "radtrace",
 ];
 
 #[cfg(test)]
@@ -386,7 +416,10 @@ mod tests {
     #[test]
     fn command_line_names_program_and_args() {
         let args = ["-o", "out file.mog", "in.mog"].map(OsString::from);
-        assert_eq!(command_line_from("mogtri", args), "mogtri -o 'out file.mog' in.mog");
+        assert_eq!(
+            command_line_from("mogtri", args),
+            "mogtri -o 'out file.mog' in.mog"
+        );
     }
 
     #[test]
@@ -400,7 +433,11 @@ mod tests {
             // dropped without finish: a failed run
         }
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "old\n");
-        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1, "temporary left behind");
+        assert_eq!(
+            std::fs::read_dir(dir.path()).unwrap().count(),
+            1,
+            "temporary left behind"
+        );
         let mut o = Output::create(Some(&target)).unwrap();
         o.write_all(b"new\n").unwrap();
         o.finish().unwrap();

@@ -14,12 +14,17 @@ use std::process::{Command, Output, Stdio};
 /// Root of the workspace (the directory holding the top `Cargo.toml`).
 pub fn workspace_root() -> PathBuf {
     let here = Path::new(env!("CARGO_MANIFEST_DIR"));
-    here.parent().and_then(Path::parent).expect("crates/testkit has a grandparent").to_path_buf()
+    here.parent()
+        .and_then(Path::parent)
+        .expect("crates/testkit has a grandparent")
+        .to_path_buf()
 }
 
 /// True when running in CI (`CI=true`): missing references are failures.
 pub fn in_ci() -> bool {
-    std::env::var("CI").map(|v| v == "true" || v == "1").unwrap_or(false)
+    std::env::var("CI")
+        .map(|v| v == "true" || v == "1")
+        .unwrap_or(false)
 }
 
 /// Compares `actual` with the golden file at `path`. With `BLESS=1` the file
@@ -60,7 +65,12 @@ fn line_diff(expected: &str, actual: &str) -> String {
     for i in 0..n {
         let (x, y) = (e.get(i).copied(), a.get(i).copied());
         if x != y {
-            out.push_str(&format!("line {}:\n  - {}\n  + {}\n", i + 1, x.unwrap_or("<none>"), y.unwrap_or("<none>")));
+            out.push_str(&format!(
+                "line {}:\n  - {}\n  + {}\n",
+                i + 1,
+                x.unwrap_or("<none>"),
+                y.unwrap_or("<none>")
+            ));
             shown += 1;
             if shown == 20 {
                 out.push_str("  ...\n");
@@ -93,7 +103,11 @@ pub fn numeric_diff(expected: &str, actual: &str, tol: Tol, skip_comments: bool)
         s.lines()
             .enumerate()
             .filter(|(_, l)| !(skip_comments && l.trim_start().starts_with('#')))
-            .flat_map(|(i, l)| l.split_whitespace().map(move |t| (i + 1, t.to_string())).collect::<Vec<_>>())
+            .flat_map(|(i, l)| {
+                l.split_whitespace()
+                    .map(move |t| (i + 1, t.to_string()))
+                    .collect::<Vec<_>>()
+            })
             .collect()
     };
     let (e, a) = (toks(expected), toks(actual));
@@ -108,7 +122,11 @@ pub fn numeric_diff(expected: &str, actual: &str, tol: Tol, skip_comments: bool)
                 }
             }
             _ if te == ta => {}
-            _ => return Some(format!("token {k}: expected '{te}' (line {le}), got '{ta}' (line {la})")),
+            _ => {
+                return Some(format!(
+                    "token {k}: expected '{te}' (line {le}), got '{ta}' (line {la})"
+                ))
+            }
         }
     }
     if e.len() != a.len() {
@@ -148,7 +166,10 @@ impl Radiance {
     pub fn run(&self, prog: &str, args: &[&str], stdin: Option<&[u8]>) -> String {
         let out = run_with_stdin(self.cmd(prog).args(args), stdin);
         if !out.status.success() {
-            panic!("{prog} {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+            panic!(
+                "{prog} {args:?} failed: {}",
+                String::from_utf8_lossy(&out.stderr)
+            );
         }
         String::from_utf8(out.stdout).expect("utf-8 output")
     }
@@ -157,9 +178,13 @@ impl Radiance {
 /// Runs a prepared command with the given stdin bytes.
 pub fn run_with_stdin(cmd: &mut Command, stdin: Option<&[u8]>) -> Output {
     use std::io::Write;
-    cmd.stdin(if stdin.is_some() { Stdio::piped() } else { Stdio::null() })
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped());
+    cmd.stdin(if stdin.is_some() {
+        Stdio::piped()
+    } else {
+        Stdio::null()
+    })
+    .stdout(Stdio::piped())
+    .stderr(Stdio::piped());
     let mut child = cmd.spawn().expect("spawn");
     if let Some(data) = stdin {
         let mut si = child.stdin.take().expect("stdin");
@@ -185,7 +210,9 @@ pub fn radiance() -> Option<Radiance> {
         panic!("real Radiance (pyradiance 1.3.1) not found under CI=true: run scripts/test, which installs it");
     }
     if found.is_none() {
-        eprintln!("note: real Radiance not found; skipping the comparison (scripts/test installs it)");
+        eprintln!(
+            "note: real Radiance not found; skipping the comparison (scripts/test installs it)"
+        );
     }
     found
 }
@@ -193,7 +220,9 @@ pub fn radiance() -> Option<Radiance> {
 fn locate_radiance() -> Option<Radiance> {
     if let Ok(bin) = std::env::var("RADIANCE_BIN") {
         let bin = PathBuf::from(bin);
-        let lib = std::env::var("RADIANCE_LIB").map(PathBuf::from).unwrap_or_else(|_| bin.with_file_name("lib"));
+        let lib = std::env::var("RADIANCE_LIB")
+            .map(PathBuf::from)
+            .unwrap_or_else(|_| bin.with_file_name("lib"));
         if bin.join("oconv").exists() {
             return Some(Radiance { bin, lib });
         }
@@ -202,7 +231,10 @@ fn locate_radiance() -> Option<Radiance> {
     for entry in std::fs::read_dir(venv_lib).ok()?.flatten() {
         let base = entry.path().join("site-packages").join("pyradiance");
         if base.join("bin").join("oconv").exists() {
-            return Some(Radiance { bin: base.join("bin"), lib: base.join("lib") });
+            return Some(Radiance {
+                bin: base.join("bin"),
+                lib: base.join("lib"),
+            });
         }
     }
     None
