@@ -3,10 +3,12 @@
 //!
 //! It holds one line of look-ahead (a polygon's `hole` sub-records follow it)
 //! and the record being built, so memory does not grow with the stream. Lines
-//! are split into tokens with nom; numbers are converted by `f64::from_str`,
-//! which accepts exactly the format's decimal grammar (and the words inf and
-//! nan, refused as non-finite) and rounds correctly, so write-then-read is the
-//! identity; nom's float grammar tells an overflow from a word in messages. Every record passes [`Record::validate`] and
+//! are split into tokens by a byte loop; numbers are converted by
+//! `f64::from_str`, which accepts exactly the format's decimal grammar (and
+//! the words inf and nan, refused as non-finite) and rounds correctly, so
+//! write-then-read is the identity, after an exact fast path for short
+//! decimals ([`parse_number`]); nom's float grammar tells an overflow from a
+//! word in messages. Every record passes [`Record::validate`] and
 //! the cross-record grammar before it is yielded. After the first error the
 //! iterator ends: a stream is either read whole or reported at one place.
 
@@ -14,8 +16,6 @@ use crate::error::ReadError;
 use crate::grammar::Grammar;
 use crate::record::*;
 use glam::DVec3;
-use nom::bytes::complete::take_till1;
-use nom::character::complete::space0;
 use nom::number::complete::recognize_float;
 use std::io::BufRead;
 use std::sync::Arc;
@@ -51,6 +51,13 @@ enum State {
 }
 
 type Res<T> = Result<T, ReadError>;
+
+/// Every record keyword, the most frequent first (see [`Reader::record`]).
+const KEYWORDS: &[&str] = &[
+    "face", "vertices", "polygon", "material", "object", "sphere", "cylinder", "reducer",
+    "torus", "disc", "matinfo", "define", "enddef", "instance", "units", "up", "north",
+    "origin", "hole", "mog",
+];
 
 impl<R: BufRead> Reader<R> {
     /// A reader of `input`; `file_name` is used in locations.
@@ -299,8 +306,16 @@ impl<R: BufRead> Reader<R> {
                 record: Record::Comment(text),
             });
         }
-        let kw = self.tok(0).to_string();
-        let kw = kw.as_str();
+        // The keyword is matched against the static names so that the common
+        // records need no copy of it (the line buffer is reused below).
+        let unknown;
+        let kw: &str = match KEYWORDS.iter().find(|k| **k == self.tok(0)) {
+            Some(k) => k,
+            None => {
+                unknown = self.tok(0).to_string();
+                &unknown
+            }
+        };
         if kw != "object" {
             if let Some(i) = (1..self.toks.len()).find(|&i| self.tok(i).starts_with('#')) {
                 return Err(self.err_at(
@@ -661,30 +676,38 @@ impl<R: BufRead> Iterator for Reader<R> {
     }
 }
 
-/// Splits a line into the byte ranges of its blank-separated tokens.
+/// Splits a line into the byte ranges of its blank-separated tokens (blanks
+/// are spaces and tabs only). A plain byte loop: this runs on every line of
+/// every stream, and both separators are ASCII, so no UTF-8 decoding is needed.
 fn split_tokens(line: &str, out: &mut Vec<(usize, usize)>) {
     out.clear();
-    let mut rest = line;
-    while let Ok((r, _)) = space0::<_, ()>(rest) {
-        if r.is_empty() {
+    let b = line.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        while i < b.len() && (b[i] == b' ' || b[i] == b'\t') {
+            i += 1;
+        }
+        if i == b.len() {
             break;
         }
-        let Ok((r2, tok)) = take_till1::<_, _, ()>(|c| c == ' ' || c == '\t')(r) else {
-            break;
-        };
-        let start = line.len() - r.len();
-        out.push((start, start + tok.len()));
-        rest = r2;
+        let start = i;
+        while i < b.len() && b[i] != b' ' && b[i] != b'\t' {
+            i += 1;
+        }
+        out.push((start, i));
     }
 }
 
 /// Parses one number token as the format defines numbers: decimal floating
 /// point, finite. The message names the token and what was expected.
 pub fn parse_number(t: &str) -> Result<f64, String> {
+    if let Some(x) = fast_decimal(t.as_bytes()) {
+        return Ok(x);
+    }
     // `f64::from_str` accepts exactly the format's decimal grammar plus the
     // words inf, infinity and nan (which give non-finite values), and it is
-    // correctly rounded; it is also the hot path of every reader, so it does
-    // the recognising. nom's float grammar only classifies the failures.
+    // correctly rounded, so it decides everything the fast path leaves.
+    // nom's float grammar only classifies the failures.
     match t.parse::<f64>() {
         Ok(x) if x.is_finite() => Ok(x),
         Ok(_) if matches!(recognize_float::<_, ()>(t), Ok(("", _))) => Err(format!(
@@ -697,6 +720,91 @@ pub fn parse_number(t: &str) -> Result<f64, String> {
         )),
         Err(_) => Err(format!("expected a number, found '{}'", shorten(t))),
     }
+}
+
+/// Exact powers of ten: every one up to 1e22 is an f64 without rounding.
+const POW10: [f64; 23] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16,
+    1e17, 1e18, 1e19, 1e20, 1e21, 1e22,
+];
+
+/// The common case of MOG numbers (`-12.345678`, `0.5`, `2.5e-7`), decoded
+/// without the general algorithm: when the decimal significand `m` is at most
+/// 2^53 and the decimal exponent `e` is within 22, both `m` and `10^|e|` are
+/// exact f64s, so the one IEEE multiplication or division below is correctly
+/// rounded, the same value `f64::from_str` gives (Clinger's fast path). Any
+/// other text, including every malformed or unusual one (`1.`, `.5`, a
+/// leading `+`, long significands, big exponents), returns `None` and goes
+/// to `f64::from_str`, which stays the definition of what is accepted.
+fn fast_decimal(b: &[u8]) -> Option<f64> {
+    let (neg, mut i) = match b.first() {
+        Some(b'-') => (true, 1),
+        _ => (false, 0),
+    };
+    let mut m: u64 = 0;
+    let mut digits = 0u32; // significand digits taken, leading zeros too
+    let int_start = i;
+    while i < b.len() && b[i].is_ascii_digit() {
+        m = m.wrapping_mul(10).wrapping_add(u64::from(b[i] - b'0'));
+        digits += 1;
+        i += 1;
+    }
+    if i == int_start {
+        return None;
+    }
+    let mut e: i32 = 0;
+    if i < b.len() && b[i] == b'.' {
+        i += 1;
+        let frac_start = i;
+        while i < b.len() && b[i].is_ascii_digit() {
+            m = m.wrapping_mul(10).wrapping_add(u64::from(b[i] - b'0'));
+            digits += 1;
+            i += 1;
+        }
+        if i == frac_start {
+            return None;
+        }
+        e = -((i - frac_start) as i32);
+    }
+    // 19 digits cannot overflow u64; the 2^53 test below does the rest.
+    if digits > 19 {
+        return None;
+    }
+    if i < b.len() && (b[i] == b'e' || b[i] == b'E') {
+        i += 1;
+        let eneg = match b.get(i) {
+            Some(b'-') => {
+                i += 1;
+                true
+            }
+            Some(b'+') => {
+                i += 1;
+                false
+            }
+            _ => false,
+        };
+        let exp_start = i;
+        let mut x: i32 = 0;
+        while i < b.len() && b[i].is_ascii_digit() && i - exp_start < 4 {
+            x = x * 10 + i32::from(b[i] - b'0');
+            i += 1;
+        }
+        if i == exp_start {
+            return None;
+        }
+        e += if eneg { -x } else { x };
+    }
+    if i != b.len() || m > 1 << 53 {
+        return None;
+    }
+    let v = m as f64;
+    let v = match e {
+        0 => v,
+        1..=22 => v * POW10[e as usize],
+        -22..=-1 => v / POW10[(-e) as usize],
+        _ => return None,
+    };
+    Some(if neg { -v } else { v })
 }
 
 /// Keeps messages readable when the offending token is huge (random bytes).
@@ -731,6 +839,59 @@ mod tests {
             .unwrap_err()
             .contains("expected a number"));
         assert!(parse_number("0x10").is_err());
+    }
+
+    /// The fast path must give `f64::from_str`'s value, bit for bit, or
+    /// decline.
+    fn agrees(t: &str) {
+        let want = t.parse::<f64>().ok().filter(|x| x.is_finite());
+        let got = parse_number(t).ok();
+        assert_eq!(got.map(f64::to_bits), want.map(f64::to_bits), "{t:?}");
+    }
+
+    #[test]
+    fn fast_numbers_are_exactly_from_str() {
+        for t in [
+            "0", "-0", "00", "0.0", "-0.0", "1.", ".5", "-.5", "+1", "1e", "1e+", "e5", "1.5e-7",
+            "2.5E+07", "9007199254740992", "9007199254740993", "9007199254740993.0",
+            "1234567890123456789", "12345678901234567890", "0.1", "0.30000000000000004",
+            "1e22", "1e23", "1e-22", "1e-23", "123456.789e-20", "1e0400", "1e00001", "--1",
+            "1..2", "1.2.3", "1e5e5", "6378137.123", "-0.000001", "4.9e-324", "1x",
+        ] {
+            agrees(t);
+        }
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn fast_path_agrees_with_from_str(m in proptest::prelude::any::<i64>(), point in 0usize..21, e in proptest::option::of(-40i32..40)) {
+            let digits = m.unsigned_abs().to_string();
+            let p = point.min(digits.len());
+            let mut t = String::new();
+            if m < 0 {
+                t.push('-');
+            }
+            t.push_str(&digits[..digits.len() - p]);
+            if p > 0 {
+                if p == digits.len() {
+                    t.push('0');
+                }
+                t.push('.');
+                t.push_str(&digits[digits.len() - p..]);
+            }
+            if let Some(e) = e {
+                t.push_str(&format!("e{e}"));
+            }
+            agrees(&t);
+        }
+
+        #[test]
+        fn written_numbers_read_back(bits in proptest::prelude::any::<u64>()) {
+            let x = f64::from_bits(bits);
+            proptest::prop_assume!(x.is_finite());
+            let t = crate::write::fmt_f64(x);
+            proptest::prop_assert_eq!(parse_number(&t).map(f64::to_bits), Ok(bits));
+        }
     }
 
     #[test]

@@ -50,22 +50,45 @@ const UNSUPPORTED: &[&str] = &[
     "res",
 ];
 
-fn cols(line: &str) -> impl Iterator<Item = (usize, &str)> {
-    let mut out = Vec::new();
-    let mut start = None;
-    for (i, c) in line.char_indices() {
-        if c.is_whitespace() {
-            if let Some(s) = start.take() {
-                out.push((s, &line[s..i]));
+/// The byte ranges of `line`'s whitespace-separated tokens, into `out`
+/// (reused across lines: the scan allocates nothing per line). Whitespace is
+/// `char::is_whitespace`; for the usual ASCII line that is exactly the bytes
+/// tab, LF, VT, FF, CR and space, so the loop need not decode UTF-8.
+/// Columns in messages are the token's byte offset + 1.
+fn cols(line: &str, out: &mut Vec<(usize, usize)>) {
+    out.clear();
+    if !line.is_ascii() {
+        let mut start = None;
+        for (i, c) in line.char_indices() {
+            if c.is_whitespace() {
+                if let Some(s) = start.take() {
+                    out.push((s, i));
+                }
+            } else if start.is_none() {
+                start = Some(i);
             }
-        } else if start.is_none() {
-            start = Some(i);
         }
+        if let Some(s) = start {
+            out.push((s, line.len()));
+        }
+        return;
     }
-    if let Some(s) = start {
-        out.push((s, &line[s..]));
+    let b = line.as_bytes();
+    let blank = |c: u8| c == b' ' || (b'\t'..=b'\r').contains(&c);
+    let mut i = 0;
+    while i < b.len() {
+        while i < b.len() && blank(b[i]) {
+            i += 1;
+        }
+        if i == b.len() {
+            break;
+        }
+        let start = i;
+        while i < b.len() && !blank(b[i]) {
+            i += 1;
+        }
+        out.push((start, i));
     }
-    out.into_iter().map(|(s, t)| (s + 1, t))
 }
 
 /// Checks OBJ text; see the module doc.
@@ -81,6 +104,7 @@ pub fn scan_reader(mut input: impl BufRead, file: &str) -> Result<Scan, Error> {
     let mut unsupported: BTreeMap<String, usize> = BTreeMap::new();
     let mut degenerate = 0usize;
     let mut bytes = Vec::with_capacity(256);
+    let mut ranges: Vec<(usize, usize)> = Vec::with_capacity(16);
     let mut lno = 0;
     loop {
         bytes.clear();
@@ -101,14 +125,21 @@ pub fn scan_reader(mut input: impl BufRead, file: &str) -> Result<Scan, Error> {
         };
         let raw = raw.strip_suffix('\n').unwrap_or(raw);
         let line = raw.strip_suffix('\r').unwrap_or(raw);
-        let mut toks = cols(line);
-        let Some((c0, kw)) = toks.next() else {
+        cols(line, &mut ranges);
+        let Some(&(s0, e0)) = ranges.first() else {
             continue;
         };
+        let (c0, kw) = (s0 + 1, &line[s0..e0]);
         if kw.starts_with('#') {
             continue;
         }
-        let rest: Vec<(usize, &str)> = toks.collect();
+        // The arguments: (column, text) of each token after the keyword.
+        let nrest = ranges.len() - 1;
+        let arg = |k: usize| -> (usize, &str) {
+            let (s, e) = ranges[k + 1];
+            (s + 1, &line[s..e])
+        };
+        let args = || (0..nrest).map(arg);
         let err = |col: usize, msg: String| Error::at(file, lno, col, msg);
         let num = |(c, t): (usize, &str)| -> Result<f64, Error> {
             match t.parse::<f64>() {
@@ -118,8 +149,8 @@ pub fn scan_reader(mut input: impl BufRead, file: &str) -> Result<Scan, Error> {
             }
         };
         let need = |n: usize, max: usize| -> Result<(), Error> {
-            if rest.len() < n || rest.len() > max {
-                let col = if rest.len() > max { rest[max].0 } else { c0 };
+            if nrest < n || nrest > max {
+                let col = if nrest > max { arg(max).0 } else { c0 };
                 let want = if n == max {
                     format!("{n}")
                 } else {
@@ -127,7 +158,7 @@ pub fn scan_reader(mut input: impl BufRead, file: &str) -> Result<Scan, Error> {
                 };
                 return Err(err(
                     col,
-                    format!("expected {want} numbers after '{kw}', found {}", rest.len()),
+                    format!("expected {want} numbers after '{kw}', found {nrest}"),
                 ));
             }
             Ok(())
@@ -135,39 +166,50 @@ pub fn scan_reader(mut input: impl BufRead, file: &str) -> Result<Scan, Error> {
         match kw {
             "v" => {
                 // x y z, then optionally w or r g b (as tobj reads them).
-                if rest.len() != 3 && rest.len() != 4 && rest.len() != 6 {
-                    let col = rest.get(6).map(|t| t.0).unwrap_or(c0);
-                    return Err(err(col, format!("expected 3 numbers after 'v' (or 4 with w, 6 with r g b), found {}", rest.len())));
+                if nrest != 3 && nrest != 4 && nrest != 6 {
+                    let col = if nrest > 6 { arg(6).0 } else { c0 };
+                    return Err(err(col, format!("expected 3 numbers after 'v' (or 4 with w, 6 with r g b), found {nrest}")));
                 }
-                for &t in &rest {
+                for t in args() {
                     num(t)?;
                 }
-                if rest.len() == 4 && num(rest[3])? == 0.0 {
-                    return Err(err(rest[3].0, "vertex weight w is 0; expected a non-zero w".into()));
+                if nrest == 4 && num(arg(3))? == 0.0 {
+                    return Err(err(arg(3).0, "vertex weight w is 0; expected a non-zero w".into()));
                 }
                 nv += 1;
             }
             "vt" => {
                 need(2, 3)?;
-                for &t in &rest {
+                for t in args() {
                     num(t)?;
                 }
                 nvt += 1;
             }
             "vn" => {
                 need(3, 3)?;
-                for &t in &rest {
+                for t in args() {
                     num(t)?;
                 }
                 nvn += 1;
             }
             "f" | "l" | "p" => {
-                for &(c, t) in &rest {
-                    let parts: Vec<&str> = t.split('/').collect();
-                    if parts.len() > 3 || parts[0].is_empty() {
+                for (c, t) in args() {
+                    // Up to three `/`-separated parts, held without a Vec;
+                    // np = 4 marks "more than three".
+                    let mut parts = [""; 3];
+                    let mut np = 0;
+                    for p in t.split('/') {
+                        if np == 3 {
+                            np = 4;
+                            break;
+                        }
+                        parts[np] = p;
+                        np += 1;
+                    }
+                    if np > 3 || parts[0].is_empty() {
                         return Err(err(c, format!("bad vertex reference '{t}'; expected v, v/vt, v//vn or v/vt/vn")));
                     }
-                    for (k, p) in parts.iter().enumerate() {
+                    for (k, p) in parts[..np].iter().enumerate() {
                         if p.is_empty() {
                             continue;
                         }
@@ -183,7 +225,7 @@ pub fn scan_reader(mut input: impl BufRead, file: &str) -> Result<Scan, Error> {
                     }
                 }
                 match kw {
-                    "f" if rest.len() >= 3 => sc.faces += 1,
+                    "f" if nrest >= 3 => sc.faces += 1,
                     "f" => degenerate += 1,
                     "l" => *skipped.entry("line").or_default() += 1,
                     _ => *skipped.entry("point").or_default() += 1,
@@ -191,7 +233,7 @@ pub fn scan_reader(mut input: impl BufRead, file: &str) -> Result<Scan, Error> {
             }
             "o" | "g" => {}
             "s" => {
-                let v = rest.first().map(|t| t.1).unwrap_or("off");
+                let v = if nrest > 0 { arg(0).1 } else { "off" };
                 if v != "off" && v != "0" {
                     *unsupported.entry("s (smoothing groups; only explicit vn normals are kept)".into()).or_default() += 1;
                 }
