@@ -80,7 +80,8 @@ pub fn run(
     out: &mut dyn Write,
 ) -> Result<Stats, RunError> {
     let files = PatternFiles::from_env();
-    let scene = load(&cfg.files, &files)?;
+    let mut scene = load(&cfg.files, &files)?;
+    scene.set_relays(cfg.options.dr);
     let mut stats = trace_stream(&scene, cfg, input, input_name, out)?;
     let mut w = scene.warnings.clone();
     w.append(&mut stats.warnings);

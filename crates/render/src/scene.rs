@@ -133,6 +133,52 @@ pub struct Distant {
     pub ident: String,
 }
 
+/// What a virtual light source is the mirror image of.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Parent {
+    /// Index into [`Scene::distant`].
+    Distant(usize),
+    /// Index into [`Scene::sources`].
+    Local(usize),
+    /// Index into [`Scene::virtuals`] (a source seen in two or more mirrors).
+    Virtual(usize),
+}
+
+/// A light source seen in a planar mirror (Radiance's virtual source): its
+/// light reaches a point by a shadow ray that meets the mirror, is reflected
+/// there and goes on to the parent source.
+#[derive(Debug, Clone)]
+pub struct VirtualSource {
+    /// The mirror surface (an index into [`Scene::surfaces`]).
+    pub mirror: u32,
+    /// The mirror's plane: front unit normal and `normal . x` on it.
+    pub normal: DVec3,
+    pub offset: f64,
+    pub parent: Parent,
+    /// Mirrors between the real source and a point lit by this one.
+    pub relays: u32,
+    /// The mirror planes (normal, offset) from this one back to the real
+    /// source, nearest the lit point first.
+    pub planes: Vec<(DVec3, f64)>,
+    /// The real source (never `Parent::Virtual`).
+    pub root: Parent,
+}
+
+/// Mirror reflection of a point in the plane `n . x = offset`.
+pub fn reflect_point(p: DVec3, n: DVec3, offset: f64) -> DVec3 {
+    p - n * (2.0 * (n.dot(p) - offset))
+}
+
+/// Mirror reflection of a direction in a plane of normal `n`.
+pub fn reflect_dir(v: DVec3, n: DVec3) -> DVec3 {
+    v - n * (2.0 * n.dot(v))
+}
+
+/// How rtrace's `-dr` defaults: one reflection of each source.
+pub const DEFAULT_RELAYS: u32 = 1;
+
+const NOT_PLANAR: &str = "has no virtual light sources (only planar mirrors relay light)";
+
 /// A local light source for the direct calculation.
 pub struct LocalSource {
     pub surface: u32,
@@ -155,6 +201,9 @@ pub struct Scene {
     /// Transparent polygons (windows) when there is a sky: the tracer may
     /// aim diffuse samples through them.
     pub portals: Vec<u32>,
+    /// Sources seen in planar mirrors, parents before children; see
+    /// [`Scene::set_relays`].
+    pub virtuals: Vec<VirtualSource>,
 }
 
 /// A resolved modifier: which primitive gives its type and arguments, and
@@ -378,7 +427,7 @@ pub fn build(prims: &[Primitive], files: &PatternFiles) -> Result<Scene, SceneEr
     } else {
         Vec::new()
     };
-    Ok(Scene {
+    let mut scene = Scene {
         bvh: Bvh::build(&bounds),
         surfaces,
         materials: b.materials,
@@ -388,7 +437,154 @@ pub fn build(prims: &[Primitive], files: &PatternFiles) -> Result<Scene, SceneEr
         size,
         patterns,
         portals,
-    })
+        virtuals: Vec::new(),
+    };
+    scene.set_relays(DEFAULT_RELAYS);
+    Ok(scene)
+}
+
+impl Scene {
+    /// Makes the virtual light sources for up to `relays` mirror
+    /// reflections (rtrace's `-dr`; 0: none). [`build`] makes them for
+    /// [`DEFAULT_RELAYS`]; the tracer uses those of at most `Options::dr`
+    /// relays, so this is only needed for more.
+    ///
+    /// As Radiance's virtuals.c: every planar mirror (polygon or ring) makes
+    /// an image of every source (real or virtual, but not its own image)
+    /// any part of which is in front of it, and for an image of an image,
+    /// only a mirror with some part in front of the first mirror can relay.
+    /// Which images really light a point is decided by the shadow rays.
+    pub fn set_relays(&mut self, relays: u32) {
+        self.virtuals.clear();
+        self.warnings.retain(|w| !w.ends_with(NOT_PLANAR));
+        if relays == 0 {
+            return;
+        }
+        let mut mirrors: Vec<(u32, DVec3, f64)> = Vec::new();
+        for (k, s) in self.surfaces.iter().enumerate() {
+            if !matches!(self.materials[s.mat as usize].kind, MatKind::Mirror { .. }) {
+                continue;
+            }
+            match &s.shape {
+                Shape::Polygon(p) => mirrors.push((k as u32, p.normal, p.offset)),
+                Shape::Ring { centre, normal, .. } => {
+                    mirrors.push((k as u32, *normal, normal.dot(*centre)))
+                }
+                _ => self
+                    .warnings
+                    .push(format!("{}: mirror '{}' {NOT_PLANAR}", s.loc, s.ident)),
+            }
+        }
+        if mirrors.is_empty() {
+            return;
+        }
+        let mut todo: Vec<(Parent, u32)> = Vec::new();
+        for (i, d) in self.distant.iter().enumerate() {
+            if d.sampled {
+                todo.push((Parent::Distant(i), 1));
+            }
+        }
+        for k in 0..self.sources.len() {
+            todo.push((Parent::Local(k), 1));
+        }
+        // Breadth first, so parents come before their images.
+        let mut next = 0;
+        while next < todo.len() {
+            let (parent, depth) = todo[next];
+            next += 1;
+            let own_mirror = match parent {
+                Parent::Virtual(j) => Some(self.virtuals[j].mirror),
+                _ => None,
+            };
+            for &(m, n, off) in &mirrors {
+                if Some(m) == own_mirror || !self.in_front(parent, n, off) {
+                    continue;
+                }
+                if let Parent::Virtual(j) = parent {
+                    let pv = &self.virtuals[j];
+                    if !self.surface_in_front(m, pv.normal, pv.offset) {
+                        continue;
+                    }
+                }
+                if let Parent::Local(k) = parent {
+                    if self.sources[k].surface == m {
+                        continue;
+                    }
+                }
+                let (mut planes, root) = match parent {
+                    Parent::Virtual(j) => (self.virtuals[j].planes.clone(), self.virtuals[j].root),
+                    r => (Vec::new(), r),
+                };
+                planes.insert(0, (n, off));
+                self.virtuals.push(VirtualSource {
+                    mirror: m,
+                    normal: n,
+                    offset: off,
+                    parent,
+                    relays: depth,
+                    planes,
+                    root,
+                });
+                if depth < relays {
+                    todo.push((Parent::Virtual(self.virtuals.len() - 1), depth + 1));
+                }
+            }
+        }
+    }
+
+    /// Is some part of `parent` (as seen, after its own mirrors) in front
+    /// of the plane `n . x = off`?
+    fn in_front(&self, parent: Parent, n: DVec3, off: f64) -> bool {
+        let (planes, root) = match parent {
+            Parent::Virtual(j) => (&self.virtuals[j].planes[..], self.virtuals[j].root),
+            r => (&[][..], r),
+        };
+        match root {
+            Parent::Distant(i) => {
+                let d = &self.distant[i];
+                let mut dir = d.dir;
+                for &(pn, _) in planes.iter().rev() {
+                    dir = reflect_dir(dir, pn);
+                }
+                let sin_half = (1.0 - d.cos_half * d.cos_half).max(0.0).sqrt();
+                dir.dot(n) + sin_half > FTINY
+            }
+            Parent::Local(k) => {
+                let b = self.surfaces[self.sources[k].surface as usize]
+                    .shape
+                    .bounds();
+                (0..8).any(|c| {
+                    let mut p = DVec3::new(
+                        if c & 1 == 0 { b.lo.x } else { b.hi.x },
+                        if c & 2 == 0 { b.lo.y } else { b.hi.y },
+                        if c & 4 == 0 { b.lo.z } else { b.hi.z },
+                    );
+                    for &(pn, po) in planes.iter().rev() {
+                        p = reflect_point(p, pn, po);
+                    }
+                    n.dot(p) - off > FTINY
+                })
+            }
+            Parent::Virtual(_) => false,
+        }
+    }
+
+    fn surface_in_front(&self, s: u32, n: DVec3, off: f64) -> bool {
+        match &self.surfaces[s as usize].shape {
+            Shape::Polygon(p) => p.verts.iter().any(|v| n.dot(*v) - off > FTINY),
+            other => {
+                let b = other.bounds();
+                (0..8).any(|c| {
+                    let p = DVec3::new(
+                        if c & 1 == 0 { b.lo.x } else { b.hi.x },
+                        if c & 2 == 0 { b.lo.y } else { b.hi.y },
+                        if c & 4 == 0 { b.lo.z } else { b.hi.z },
+                    );
+                    n.dot(p) - off > FTINY
+                })
+            }
+        }
+    }
 }
 
 fn v3(r: &[f64]) -> DVec3 {
@@ -689,6 +885,59 @@ mod tests {
     fn a_scene_without_light_says_so() {
         let s = scene("void plastic p 0 0 5 1 1 1 0 0\np sphere s 0 0 4 0 0 0 1\n").unwrap();
         assert_eq!(s.warnings, vec!["no light sources found"]);
+    }
+
+    #[test]
+    fn planar_mirrors_make_virtual_sources_up_to_the_relay_count() {
+        // A sun, a lamp (surface 0), two facing mirrors (a, b: 1, 2), one mirror facing away
+        // from everything (c) and a mirror ball.
+        let text =
+            "void light l 0 0 3 1 1 1\nl source sun 0 0 4 0 0 1 .5\nl sphere lamp 0 0 4 0 0 1 .1\n\
+             void mirror m 0 0 3 .9 .9 .9\n\
+             m polygon a 0 0 12 -2 -1 0  -2 1 0  -2 1 2  -2 -1 2\n\
+             m polygon b 0 0 12 2 -1 0  2 -1 2  2 1 2  2 1 0\n\
+             m polygon c 0 0 12 -1 -1 -5  -1 1 -5  1 1 -5  1 -1 -5\n\
+             m sphere ball 0 0 4 0 5 0 .5\n";
+        let mut s = scene(text).unwrap();
+        let not_planar = "s.rad:8:1: mirror 'ball' has no virtual light sources (only planar mirrors relay light)";
+        // c faces down, away from the sun and the lamp; the sun (straight
+        // up) is in front of a and b only by its half-width, as in Radiance.
+        let direct: Vec<_> = s.virtuals.iter().map(|v| (v.mirror, v.parent)).collect();
+        assert_eq!(
+            direct,
+            vec![
+                (1, Parent::Distant(0)),
+                (2, Parent::Distant(0)),
+                (1, Parent::Local(0)),
+                (2, Parent::Local(0)),
+            ]
+        );
+        assert_eq!(s.warnings, vec![not_planar]);
+        s.set_relays(2);
+        // Each image is seen again in the other mirror, never in its own.
+        assert_eq!(s.virtuals.len(), 8);
+        for v in &s.virtuals[4..] {
+            let Parent::Virtual(j) = v.parent else {
+                panic!("{:?}", v.parent)
+            };
+            assert_ne!(s.virtuals[j].mirror, v.mirror);
+            assert_eq!(v.relays, 2);
+        }
+        let v = &s.virtuals[7];
+        assert_eq!((v.planes.len(), v.root), (2, Parent::Local(0)));
+        assert_eq!(v.planes[0], (v.normal, v.offset));
+        s.set_relays(0);
+        assert!(s.virtuals.is_empty() && s.warnings.is_empty());
+    }
+
+    #[test]
+    fn reflections_are_involutions() {
+        let n = DVec3::new(1.0, 2.0, 2.0) / 3.0;
+        let p = DVec3::new(0.3, -4.0, 7.0);
+        let q = reflect_point(p, n, 1.5);
+        assert!((n.dot(q) - 1.5 + (n.dot(p) - 1.5)).abs() < 1e-12);
+        assert!((reflect_point(q, n, 1.5) - p).length() < 1e-12);
+        assert!((reflect_dir(reflect_dir(p, n), n) - p).length() < 1e-12);
     }
 
     #[test]

@@ -184,3 +184,42 @@ fn results_do_not_depend_on_the_thread_count() {
     assert_eq!(outs[0], outs[1]);
     assert_eq!(outs[0], outs[2]);
 }
+
+#[test]
+fn window_sampling_keeps_the_expected_value() {
+    // A closed 2 m box with a 1 m glazed skylight under a uniform sky: the
+    // window-aimed estimator (default) and plain cosine sampling must agree.
+    // Cosine sampling with 65536 samples has a standard error of about
+    // 0.4 % at -ab 1 here (the skylight fills ~10 % of the view) and about
+    // 1 % at -ab 2 over 16 sensors; window sampling far less.
+    let text = "void glow g 0 0 4 100 100 100 0\ng source sky 0 0 4 0 0 1 180\n\
+        void plastic w 0 0 5 .5 .5 .5 0 0\nvoid glass gl 0 0 3 .96 .96 .96\n\
+        w polygon floor 0 0 12 0 0 0  0 2 0  2 2 0  2 0 0\n\
+        w polygon n 0 0 12 0 2 0  0 2 2  2 2 2  2 2 0\nw polygon s 0 0 12 0 0 0  2 0 0  2 0 2  0 0 2\n\
+        w polygon e 0 0 12 2 0 0  2 2 0  2 2 2  2 0 2\nw polygon wst 0 0 12 0 0 0  0 0 2  0 2 2  0 2 0\n\
+        w polygon r1 0 0 12 0 0 2  2 0 2  2 .5 2  0 .5 2\nw polygon r2 0 0 12 0 1.5 2  2 1.5 2  2 2 2  0 2 2\n\
+        w polygon r3 0 0 12 0 .5 2  .5 .5 2  .5 1.5 2  0 1.5 2\nw polygon r4 0 0 12 1.5 .5 2  2 .5 2  2 1.5 2  1.5 1.5 2\n\
+        gl polygon sky_light 0 0 12 .5 .5 2  1.5 .5 2  1.5 1.5 2  .5 1.5 2\n";
+    let s = scene(text);
+    assert_eq!(s.portals.len(), 1);
+    let p = DVec3::new(0.7, 1.1, 0.5);
+    for (ab, tol) in [(1u32, 0.012), (2, 0.03)] {
+        let with = Options {
+            ab,
+            ad: 4096,
+            ..Options::default()
+        };
+        let without = Options {
+            ab,
+            ad: 65536,
+            portals: false,
+            ..Options::default()
+        };
+        let a = lum(Tracer::new(&s, &with).irradiance(p, DVec3::Z, 1));
+        let b = lum(Tracer::new(&s, &without).irradiance(p, DVec3::Z, 2));
+        assert!(
+            (a / b - 1.0).abs() < tol,
+            "ab {ab}: windows sampled {a}, cosine only {b}"
+        );
+    }
+}

@@ -17,7 +17,7 @@ use std::process::ExitCode;
 /// direction, or with --lux the illuminance 179 (0.265 r + 0.670 g + 0.065 b).
 /// The scene files are read in order, `!command` lines run as Radiance runs
 /// them; no octree is needed. Options are spelt as rtrace's (-ab, -ad, -lw,
-/// -lr, -av, -ds, -st, -I, -h), so `rtrace -h -I -ab 2 scene.oct` becomes
+/// -lr, -av, -ds, -dj, -dr, -st, -I, -h), so `rtrace -h -I -ab 2 scene.oct` becomes
 /// `radtrace -I -ab 2 scene.rad`. Diffuse interreflection is sampled without
 /// an irradiance cache, so -aa, -ar and -as are accepted and have no effect.
 #[derive(Parser, Debug)]
@@ -66,6 +66,10 @@ struct Args {
     /// Specular threshold: rough specular below this is folded into the diffuse sampling.
     #[arg(long = "st", default_value_t = 0.15, value_name = "X")]
     st: f64,
+    /// Mirror relays: light from a source reflected by up to N planar
+    /// mirrors counts as direct light (virtual sources); 0: none.
+    #[arg(long = "dr", default_value_t = 1, value_name = "N")]
+    dr: u32,
     /// Hide light sources from primary rays (rtrace -dv-).
     #[arg(long = "dv-off")]
     dv_off: bool,
@@ -109,7 +113,7 @@ const EXAMPLES: &str = "EXAMPLES:
 /// Radiance's option spelling (`-ab 2`, `+h`, `-dv-`) to clap's.
 fn rewrite(args: impl Iterator<Item = OsString>) -> Vec<OsString> {
     const LONG: &[&str] = &[
-        "ab", "ad", "as", "aa", "ar", "av", "lw", "lr", "ds", "dj", "st", "I",
+        "ab", "ad", "as", "aa", "ar", "av", "lw", "lr", "ds", "dj", "dr", "st", "I",
     ];
     let mut out = Vec::new();
     let mut after_dashdash = false;
@@ -180,6 +184,7 @@ fn body(args: Args) -> Result<(), Failure> {
         dv: !args.dv_off,
         seed: args.seed,
         portals: !args.no_portals,
+        dr: args.dr,
     };
     let quantity = if args.lux {
         Quantity::Lux
@@ -202,7 +207,8 @@ fn body(args: Args) -> Result<(), Failure> {
         writeln!(out, "{}", cliutil::provenance_line("radtrace"))?;
     }
     let files = render::shading::PatternFiles::from_env();
-    let scene = render::run::load(&cfg.files, &files).map_err(run_failure)?;
+    let mut scene = render::run::load(&cfg.files, &files).map_err(run_failure)?;
+    scene.set_relays(args.dr);
     for w in &scene.warnings {
         warnings.warn("scene", w)?;
     }
@@ -246,11 +252,11 @@ mod tests {
     fn radiance_spellings_are_accepted() {
         let argv = [
             "radtrace", "-h", "-I", "-ab", "2", "-ad", "64", "-av", "0.1", "0.1", "0.1", "-lr",
-            "-8", "+h", "a.rad",
+            "-8", "-dr", "0", "+h", "a.rad",
         ];
         let a = Args::parse_from(rewrite(argv.iter().map(OsString::from)));
         assert!(a.irradiance && a.header && a.no_header);
-        assert_eq!((a.ab, a.ad, a.lr), (2, 64, -8));
+        assert_eq!((a.ab, a.ad, a.lr, a.dr), (2, 64, -8, 0));
         assert_eq!(a.av, Some(vec![0.1, 0.1, 0.1]));
     }
 }
