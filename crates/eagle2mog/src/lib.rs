@@ -69,20 +69,80 @@ pub struct Conversion {
     pub warnings: Vec<Warning>,
 }
 
+/// Most elements a model may expand to, counting every placement of every
+/// sub-model element. Sub-models nest without recursion, but each level can
+/// place the one below several times: 40 levels of two placements is 2^40
+/// elements, which would run for ever rather than fail. Ten million is far
+/// beyond any EAGLE model (a few thousand elements) and still fits in memory.
+pub const MAX_PLACED_ELEMENTS: u64 = 10_000_000;
+
+/// Deepest sub-model nesting accepted: object names are the path of nested
+/// instance names, and expansion recurses once per level.
+pub const MAX_NESTING: u32 = 256;
+
 /// Reads an EAGLE ASCII file and converts it to MOG records.
 pub fn convert(input: impl BufRead, file_name: &str, opts: &Options) -> Result<Conversion, Error> {
     let file = parse::parse(input, file_name)?;
-    Ok(convert_file(&file, file_name, opts))
+    check_expansion(&file)?;
+    convert_file(&file, file_name, opts)
 }
 
-/// Converts an already-read file.
-pub fn convert_file(file: &File, file_name: &str, opts: &Options) -> Conversion {
+/// Refuses a file whose sub-models would expand beyond
+/// [`MAX_PLACED_ELEMENTS`] or nest deeper than [`MAX_NESTING`], naming the
+/// first model (in file order) that does. Counts are memoised per model in
+/// definition order, which the reader guarantees is use-after-definition, so
+/// the check is linear in the file.
+pub fn check_expansion(file: &File) -> Result<(), Error> {
+    let mut done: BTreeMap<&str, (u64, u32)> = BTreeMap::new();
+    for m in file.submodels.iter().chain(std::iter::once(&file.model)) {
+        let (mut count, mut depth) = (0u64, 0u32);
+        for e in &m.elements {
+            match &e.shape {
+                Shape::NonSurface(_) => {}
+                Shape::Instance { model: sub, .. } => {
+                    let (c, d) = done.get(sub.as_str()).copied().unwrap_or((0, 0));
+                    count = count.saturating_add(c);
+                    depth = depth.max(d + 1);
+                }
+                _ => count = count.saturating_add(1),
+            }
+        }
+        if depth > MAX_NESTING {
+            return Err(Error::new(
+                m.loc.clone(),
+                format!(
+                    "model '{}' nests sub-models {depth} deep, more than the limit of {MAX_NESTING}",
+                    m.name
+                ),
+            ));
+        }
+        if count > MAX_PLACED_ELEMENTS {
+            return Err(Error::new(
+                m.loc.clone(),
+                format!(
+                    "model '{}' expands to {count} placed elements, more than the limit of {MAX_PLACED_ELEMENTS}",
+                    m.name
+                ),
+            ));
+        }
+        done.insert(&m.name, (count, depth));
+    }
+    Ok(())
+}
+
+/// Converts an already-read file. It expands every placement, so a file not
+/// known to be small should pass [`check_expansion`] first ([`convert`]
+/// does). Its one error is geometry that overflows: finite numbers whose
+/// placement or extrusion leaves the range of f64 (`PT 1e308 0 0` extruded
+/// by `1e308 0 0`, `SCALE 1e300` of a 1e300 sphere).
+pub fn convert_file(file: &File, file_name: &str, opts: &Options) -> Result<Conversion, Error> {
     let mut c = Converter {
         file,
         out: Vec::new(),
         warnings: Vec::new(),
         object: None,
         material: None,
+        error: None,
     };
     let h = &file.header;
     c.out.push(Record::Units(h.units.unwrap_or_default()));
@@ -103,15 +163,18 @@ pub fn convert_file(file: &File, file_name: &str, opts: &Options) -> Conversion 
             DEFAULT_MATERIAL,
         );
     }
+    if let Some(e) = c.error {
+        return Err(e);
+    }
     c.non_surface_warning(file_name);
     debug_assert!(
         c.out.iter().all(|r| r.validate().is_ok()),
-        "the reader's checks make every record valid"
+        "the reader's checks and `checked` make every record valid"
     );
-    Conversion {
+    Ok(Conversion {
         records: c.out,
         warnings: c.warnings,
-    }
+    })
 }
 
 struct Converter<'f> {
@@ -121,6 +184,8 @@ struct Converter<'f> {
     /// Current object and material context, to write each only when it changes.
     object: Option<String>,
     material: Option<String>,
+    /// The first element whose geometry overflowed; conversion stops there.
+    error: Option<Error>,
 }
 
 fn fmt_rgb(c: [f64; 3]) -> String {
@@ -206,6 +271,25 @@ impl<'f> Converter<'f> {
         }
     }
 
+    /// The element's records if they are valid MOG; otherwise records the
+    /// error (the reader checked every number finite, so what fails here is
+    /// arithmetic that overflowed) and returns `None`.
+    fn checked(&mut self, recs: Vec<Record>, e: &Element) -> Option<Vec<Record>> {
+        if self.error.is_some() {
+            return None;
+        }
+        match recs.iter().find_map(|r| r.validate().err()) {
+            None => Some(recs),
+            Some(why) => {
+                self.error = Some(Error::new(
+                    e.loc.clone(),
+                    format!("geometry out of range after placement ({why}); coordinates this large overflow"),
+                ));
+                None
+            }
+        }
+    }
+
     fn set_object(&mut self, name: &str) {
         if self.object.as_deref() != Some(name) {
             self.object = Some(name.to_string());
@@ -242,6 +326,9 @@ impl<'f> Converter<'f> {
                         None => path.to_string(),
                     };
                     let recs = surfaces(shape, to_world, &e.loc, &mut self.warnings);
+                    let Some(recs) = self.checked(recs, e) else {
+                        return;
+                    };
                     self.set_object(&name);
                     self.set_material(material);
                     self.out.extend(recs);
@@ -289,11 +376,11 @@ impl<'f> Converter<'f> {
                     Some(n) => format!("{path}/{n}"),
                     None => format!("{path}/{model}"),
                 };
-                self.set_object(&name);
-                self.out.push(Record::Instance(mog::Instance::from_dmat4(
-                    model.clone(),
-                    transform,
-                )));
+                let rec = Record::Instance(mog::Instance::from_dmat4(model.clone(), transform));
+                if let Some(recs) = self.checked(vec![rec], e) {
+                    self.set_object(&name);
+                    self.out.extend(recs);
+                }
             }
             shape => {
                 let name = match &e.attrs.name {
@@ -302,7 +389,9 @@ impl<'f> Converter<'f> {
                 };
                 self.set_object(&name);
                 let recs = surfaces(shape, &DMat4::IDENTITY, &e.loc, &mut self.warnings);
-                self.out.extend(recs);
+                if let Some(recs) = self.checked(recs, e) {
+                    self.out.extend(recs);
+                }
             }
         }
     }

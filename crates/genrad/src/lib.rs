@@ -166,8 +166,10 @@ impl Request {
     }
 }
 
-/// What can go wrong: bad input values (exit 1) or a contradictory
-/// command line (exit 2).
+/// What can go wrong. Every value genrad's model checks comes from the
+/// command line, so a value out of range is a usage error (exit 2, as clap
+/// gives for a malformed one); `Input` (exit 1) is kept for what is read from
+/// elsewhere.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
     Input(String),
@@ -196,23 +198,24 @@ pub struct Evaluation {
 
 /// Runs the model for a request.
 pub fn evaluate(req: &Request) -> Result<Evaluation, Error> {
-    req.site.check().map_err(Error::Input)?;
+    req.site.check().map_err(Error::Usage)?;
     let mut warnings = Vec::new();
     if let Some(g) = req.ground_reflectance {
         if !g.is_finite() || !(0.0..=1.0).contains(&g) {
-            return Err(Error::Input(format!(
-                "ground reflectance '{g}' out of range, expected 0 to 1"
+            return Err(Error::Usage(format!(
+                "ground reflectance '{}' out of range, expected 0 to 1",
+                model::shown(g)
             )));
         }
     }
     if !req.daylight_saving.is_finite() || req.daylight_saving.abs() > 2.0 {
-        return Err(Error::Input(format!(
+        return Err(Error::Usage(format!(
             "daylight saving '{}' h out of range, expected -2 to 2",
-            req.daylight_saving
+            model::shown(req.daylight_saving)
         )));
     }
     if let Some(w) =
-        model::check_turbidity(req.turbidity, req.sky.sunshine()).map_err(Error::Input)?
+        model::check_turbidity(req.turbidity, req.sky.sunshine()).map_err(Error::Usage)?
     {
         warnings.push(w);
     }
@@ -224,9 +227,9 @@ pub fn evaluate(req: &Request) -> Result<Evaluation, Error> {
             hour,
             solar,
         } => {
-            model::check_date(month, day, req.year).map_err(Error::Input)?;
+            model::check_date(month, day, req.year).map_err(Error::Usage)?;
             if !hour.is_finite() || !(0.0..=24.0).contains(&hour) {
-                return Err(Error::Input(format!(
+                return Err(Error::Usage(format!(
                     "hour '{hour}' out of range, expected 0 to 24"
                 )));
             }
@@ -243,6 +246,13 @@ pub fn evaluate(req: &Request) -> Result<Evaluation, Error> {
                 ),
                 SolarPosition::Spa => {
                     let year = req.year.unwrap_or(DEFAULT_SPA_YEAR);
+                    // SPA's periodic terms are fitted to these years only;
+                    // outside them it returns a position, but not the sun's.
+                    if !(-2000..=6000).contains(&year) {
+                        return Err(Error::Usage(format!(
+                            "year '{year}' outside the range of --solar-position spa, expected -2000 to 6000"
+                        )));
+                    }
                     let p = spa::for_site(
                         &req.site,
                         year,
@@ -276,18 +286,20 @@ pub fn evaluate(req: &Request) -> Result<Evaluation, Error> {
             date,
         } => {
             if !altitude.is_finite() || altitude.abs() > 90.0 {
-                return Err(Error::Input(format!(
-                    "altitude '{altitude}' out of range, expected -90 to 90"
+                return Err(Error::Usage(format!(
+                    "altitude '{}' out of range, expected -90 to 90",
+                    model::shown(altitude)
                 )));
             }
             if !azimuth.is_finite() || azimuth.abs() > 360.0 {
-                return Err(Error::Input(format!(
-                    "azimuth '{azimuth}' out of range, expected -360 to 360"
+                return Err(Error::Usage(format!(
+                    "azimuth '{}' out of range, expected -360 to 360",
+                    model::shown(azimuth)
                 )));
             }
             let j = match date {
                 Some((m, d)) => {
-                    model::check_date(m, d, req.year).map_err(Error::Input)?;
+                    model::check_date(m, d, req.year).map_err(Error::Usage)?;
                     Some(model::julian_day(m, d, req.year))
                 }
                 None => None,
@@ -352,7 +364,7 @@ pub fn command_line(req: &Request, ev: &Evaluation) -> Result<String, Error> {
         Generator::Gendaylit(units) => {
             let flag = req.sky.gendaylit_flag()?;
             if r.sun.altitude <= 0.0 {
-                return Err(Error::Input(format!(
+                return Err(Error::Usage(format!(
                     "sun below the horizon (altitude {:.3} degrees): gendaylit has no night sky, use --emit for a black one",
                     r.sun.altitude.to_degrees()
                 )));

@@ -25,8 +25,10 @@ const EXAMPLES: &str = "EXAMPLES:
   Every intermediate value:            genrad 3 4 11 --json
   A cloud type from Table 3-2:         genrad 6 4 11 -c -t stratus:9-10
   Appendix A's monthly averages:       genrad --table -t 3.1 > perth.csv
-  ... plotted against appendix B:      genrad --table -t 3.1 --measured examples/perth/measured.csv --plot perth.png
-  ... as a validation table:           genrad --table -t 3.1 --measured examples/perth/measured.csv --validate";
+  ... plotted against appendix B:
+    genrad --table -t 3.1 --measured examples/perth/measured.csv --plot perth.png
+  ... as a validation table:
+    genrad --table -t 3.1 --measured examples/perth/measured.csv --validate";
 
 /// genrad: local daylight model of "Seeing the light" (IES sun, Kittler's
 /// irradiance) feeding Radiance's gensky or gendaylit.
@@ -53,7 +55,18 @@ const EXAMPLES: &str = "EXAMPLES:
 /// hemisphere against the value asked for. --plot colours: computed direct
 /// red, diffuse blue; measured direct dark red, diffuse dark blue squares.
 ///
-/// Exit status: 0 success, 1 bad input, 2 bad usage.
+/// At the extremes: with the sun at or below the horizon (night, polar
+/// night) direct and diffuse are 0, with a warning; the gensky line then
+/// says -R 0.000 -B 0.000, --emit writes a black sky without a sun, and -O
+/// is an error (gendaylit has no night sky). Polar day is an ordinary day.
+/// Hours run 0 to 24 inclusive on the given date; the IES equations take the
+/// declination and equation of time per day, so hour 24 is the sun of hour
+/// 0 of the same date. 29 February needs -y naming a leap year. A turbidity
+/// beyond the limits above is an error, never clamped.
+///
+/// Exit status: 0 success; 1 bad input (an unreadable or malformed
+/// --measured file, or a warning under --strict); 2 bad usage, which includes
+/// any argument value out of range (month 13, latitude 100, turbidity 20).
 #[derive(Parser, Debug)]
 #[command(name = "genrad", disable_help_flag = true, allow_negative_numbers = true, after_help = EXAMPLES)]
 struct Args {
@@ -249,8 +262,8 @@ fn run(args: Args) -> Result<(), Failure> {
                 "--table averages whole months: give no date, hour or -ang",
             ));
         }
-        site.check().map_err(input_error)?;
-        if let Some(w) = genrad::model::check_turbidity(turbidity, true).map_err(input_error)? {
+        site.check().map_err(usage_error)?;
+        if let Some(w) = genrad::model::check_turbidity(turbidity, true).map_err(usage_error)? {
             warnings.warn("turbidity", &w)?;
         }
         let averaging = if args.thesis_average {

@@ -186,6 +186,17 @@ pub const CLEAR_TURBIDITY: (f64, f64) = (1.0, 10.0);
 /// Limits under overcast skies (Eq. 19).
 pub const CLOUDY_TURBIDITY: (f64, f64) = (-4.5, 10.0);
 
+/// A number from the command line as a message quotes it: shortest
+/// round-trip, in exponent form when huge or tiny, so that `-a 1e308` is
+/// not echoed as 309 digits.
+pub(crate) fn shown(x: f64) -> String {
+    if x != 0.0 && x.is_finite() && !(1e-5..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 /// Checks a turbidity against Kittler's limits.
 ///
 /// With sunshine, 1 to 10 (Eq. 18). Without, -4.5 to 10 (Eq. 19), but the
@@ -207,7 +218,8 @@ pub fn check_turbidity(t: f64, sunshine: bool) -> Result<Option<String>, String>
     let hard_hi = if sunshine { hi } else { 11.0 };
     if !t.is_finite() || t < lo || t > hard_hi {
         return Err(format!(
-            "turbidity '{t}' outside Kittler's limits {what}, expected {lo} to {hard_hi}"
+            "turbidity '{}' outside Kittler's limits {what}, expected {lo} to {hard_hi}",
+            shown(t)
         ));
     }
     if t > hi {
@@ -323,25 +335,25 @@ impl Site {
         if !self.latitude.is_finite() || self.latitude.abs() > 90.0 {
             return Err(format!(
                 "latitude '{}' out of range, expected -90 to 90",
-                self.latitude
+                shown(self.latitude)
             ));
         }
         if !self.longitude.is_finite() || self.longitude.abs() > 360.0 {
             return Err(format!(
                 "longitude '{}' out of range, expected -360 to 360",
-                self.longitude
+                shown(self.longitude)
             ));
         }
         if !self.meridian.is_finite() || self.meridian.abs() > 360.0 {
             return Err(format!(
                 "meridian '{}' out of range, expected -360 to 360",
-                self.meridian
+                shown(self.meridian)
             ));
         }
         if !self.height.is_finite() || !(-0.5..=9.0).contains(&self.height) {
             return Err(format!(
                 "height '{}' km out of range, expected -0.5 to 9",
-                self.height
+                shown(self.height)
             ));
         }
         Ok(())

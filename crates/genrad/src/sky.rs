@@ -891,6 +891,27 @@ mod tests {
     }
 
     #[test]
+    fn quadrature_is_exact_for_a_constant_sky() {
+        // A uniform sky whose ground equals its zenith is one constant
+        // radiance L everywhere above the horizon, horizon blend included:
+        // its horizontal irradiance is exactly πL, which pins the
+        // integrator's absolute scale (the grid FINE comes out 3e-5 high).
+        let f = SkyFunction::Cie {
+            sky: CieSky::Uniform,
+            zenith: 2.5,
+            ground: 2.5,
+            f2: 0.0,
+            sun: [0.0, 0.0, 1.0],
+        };
+        let e = horizontal_irradiance(&f, FINE);
+        assert!(
+            (e - 2.5 * PI).abs() <= 1e-4 * 2.5 * PI,
+            "{e} vs {}",
+            2.5 * PI
+        );
+    }
+
+    #[test]
     fn fast_sum_equals_the_plain_one() {
         let sun = sun_direction(0.6, 0.3);
         let fs = [

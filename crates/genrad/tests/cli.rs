@@ -104,7 +104,7 @@ fn emit_output_is_written_atomically_and_plot_is_a_png() {
     // A failed run leaves no file behind.
     let bad = tmp.path().join("bad.rad");
     let (s, _, _) = run(&["13", "4", "11", "--emit", "--output", bad.to_str().unwrap()]);
-    assert_eq!(s, 1);
+    assert_eq!(s, 2, "month 13 is a usage error");
     assert!(!bad.exists());
 }
 
@@ -149,4 +149,24 @@ fn emit_equals_running_the_printed_command() {
             panic!("genrad {args}: {d}\n--- {line}{real}\n--- --emit\n{ours}");
         }
     }
+}
+
+#[test]
+fn help_ends_with_examples_each_on_one_line() {
+    let (s, out, _) = run(&["--help"]);
+    assert_eq!(s, 0);
+    let examples = out.split("EXAMPLES:").nth(1).expect("an EXAMPLES section");
+    // clap wraps after_help at the terminal width (100 columns without a
+    // terminal): a wrapped example could not be pasted as a command.
+    for want in [
+        "genrad 3 4 11 -c -a -31.95 -o -115.85 -m -120 -t -4.5 -O 0",
+        "genrad --table -t 3.1 --measured examples/perth/measured.csv --plot perth.png",
+        "genrad --table -t 3.1 --measured examples/perth/measured.csv --validate",
+    ] {
+        assert!(
+            examples.lines().any(|l| l.trim() == want),
+            "example '{want}' not on a line of its own:\n{examples}"
+        );
+    }
+    assert!(examples.lines().all(|l| l.len() <= 100), "{examples}");
 }

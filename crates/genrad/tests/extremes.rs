@@ -231,7 +231,7 @@ fn hours_0_and_24_and_29_february() {
         hour: 24.5,
         solar: false,
     };
-    assert!(matches!(evaluate(&r), Err(genrad::Error::Input(ref m)) if m.contains("'24.5'")));
+    assert!(matches!(evaluate(&r), Err(genrad::Error::Usage(ref m)) if m.contains("'24.5'")));
     // 29 February needs a leap year.
     r.timing = Timing::Date {
         month: 2,
@@ -239,7 +239,7 @@ fn hours_0_and_24_and_29_february() {
         hour: 12.0,
         solar: false,
     };
-    assert!(matches!(evaluate(&r), Err(genrad::Error::Input(ref m)) if m.contains("-y YEAR")));
+    assert!(matches!(evaluate(&r), Err(genrad::Error::Usage(ref m)) if m.contains("-y YEAR")));
     r.year = Some(2023);
     assert!(evaluate(&r).is_err());
     r.year = Some(2024);
@@ -386,5 +386,23 @@ proptest! {
             prop_assert!(zenith.is_finite() && ground.is_finite() && f2.is_finite());
         }
         prop_assert_eq!(s.solar_radiance.is_some(), sunshine && r.sun.altitude > 0.0 && r.direct_horizontal > 0.0);
+    }
+}
+
+#[test]
+fn spa_refuses_years_outside_its_fit() {
+    let mut r = Request::perth(3, 4, 11.0);
+    r.solar_position = genrad::SolarPosition::Spa;
+    for ok in [-2000, 2001, 6000] {
+        r.year = Some(ok);
+        let ev = evaluate(&r).unwrap_or_else(|e| panic!("year {ok}: {e}"));
+        assert!(ev.irradiance.sun.altitude.is_finite());
+    }
+    for bad in [-2001, 6001, 99999, i32::MAX, i32::MIN] {
+        r.year = Some(bad);
+        assert!(
+            matches!(evaluate(&r), Err(genrad::Error::Usage(ref m)) if m.contains("-2000 to 6000")),
+            "year {bad}"
+        );
     }
 }

@@ -87,6 +87,11 @@ pub fn convert_path(path: &Path, opts: &Options) -> Result<Conversion, Error> {
     convert_bytes(&bytes, &name, path.parent(), opts)
 }
 
+/// Deepest node hierarchy accepted. The walk recurses once per level (and
+/// names each object by its path), so a hostile file nesting 100 000 nodes
+/// would overflow the stack; real scenes nest tens of levels.
+pub const MAX_NODE_DEPTH: usize = 1000;
+
 /// Converts a file's bytes; `base` is where relative buffer URIs are looked up
 /// (`None`: only embedded buffers are allowed).
 pub fn convert_bytes(
@@ -307,6 +312,12 @@ impl<'a> Converter<'a> {
         }
         if visited[i] {
             return Err(self.err(format!("node {i} is reached twice (it has two parents or is listed twice); glTF nodes form disjoint trees")));
+        }
+        if stack.len() >= MAX_NODE_DEPTH {
+            return Err(self.err(format!(
+                "node {i} is nested {} deep, more than the limit of {MAX_NODE_DEPTH}",
+                stack.len() + 1
+            )));
         }
         visited[i] = true;
         let local = local_matrix(n);
@@ -553,6 +564,18 @@ impl<'a> Converter<'a> {
             .name()
             .map(|s| s.replace(char::is_whitespace, "_"))
             .unwrap_or_else(|| format!("camera{}", cam.index()));
+        // A node scaled to zero (or collapsed onto a line) leaves the camera
+        // no direction: a view of NaNs would be worse than none.
+        if !(vd.is_finite() && vu.is_finite() && vp.is_finite()) || vd.cross(vu).length() < 1e-9 {
+            self.warnings.push(Warning {
+                kind: "camera",
+                message: format!(
+                    "{}: camera '{name}' at node '{path}' skipped: its node's transform is degenerate, so it has no view direction",
+                    self.name
+                ),
+            });
+            return;
+        }
         let view = match cam.projection() {
             gltf::camera::Projection::Perspective(p) => {
                 let yfov = widen(p.yfov());
@@ -578,7 +601,6 @@ impl<'a> Converter<'a> {
                 f(2.0 * widen(o.ymag()))
             ),
         };
-        let _ = path;
         self.header
             .push(Record::Comment(format!(" view {name} {view}")));
     }
