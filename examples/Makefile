@@ -83,10 +83,15 @@ $(OUT)/%/illuminance.txt: $(OUT)/%/scene.rad $(OUT)/%/sky.rad $(OUT)/%/sensors.p
 	$(BIN)/radtrace --lux $(RENDER) $(OUT)/$*/scene.rad $(OUT)/$*/sky.rad < $(OUT)/$*/sensors.pts \
 	| paste -d ' ' $(OUT)/$*/sensors.pts - | awk '{ print $$1, $$2, $$3, $$7 }' > $@
 
+# Sensors that see no light at all stand inside furniture or walls (a grid
+# over the bounding box cannot know the plan): counted apart, so min and
+# uniformity speak of the work plane.
 $(OUT)/%/summary.txt: $(OUT)/%/illuminance.txt
-	awk -v m=$* '{ e = $$4; s += e; n++; if (n == 1 || e < lo) lo = e; if (n == 1 || e > hi) hi = e } \
-	  END { printf "%s: %d sensors, illuminance min %.1f mean %.1f max %.1f lux, uniformity %.2f\n", \
-	        m, n, lo, s/n, hi, (s > 0 ? lo/(s/n) : 0) }' $< | tee $@
+	awk -v m=$* '{ e = $$4; if (e <= 0) { dark++; next } s += e; n++; \
+	    if (n == 1 || e < lo) lo = e; if (n == 1 || e > hi) hi = e } \
+	  END { if (n == 0) { printf "%s: no sensor sees light\n", m; exit 1 } \
+	        printf "%s: %d sensors lit (%d inside geometry), illuminance min %.1f mean %.1f max %.1f lux, uniformity %.2f\n", \
+	        m, n, dark, lo, s/n, hi, lo/(s/n) }' $< | tee $@
 
 clean:
 	rm -rf $(OUT)
