@@ -1,7 +1,7 @@
 #!/bin/sh
 # Accuracy and cost of genrad's solar positions (the thesis's IES equations
 # and our NREL SPA) against pvlib's SPA over a year, hourly, at seven sites.
-# Prints markdown tables (see docs/benchmarks.d/genrad.md) and pvlib's own
+# Prints markdown tables (see docs/benchmarks.md) and pvlib's own
 # time per position on stderr.
 #
 #   scripts/bench/genrad-spa.sh            (from the workspace root)

@@ -12,6 +12,9 @@
 #
 #   scripts/bench/mog2rad-throughput.sh               # prints a markdown section
 #   TRIS=200000 scripts/bench/mog2rad-throughput.sh   # a smaller run
+#   BASE_BIN=/path/to/old/release scripts/bench/mog2rad-throughput.sh
+#       also times that directory's obj2mog and mog2rad (an earlier build)
+#       on the same input in the same run, and checks they write the same bytes
 # Needs Radiance's obj2rad on PATH or in .venv (pyradiance).
 set -eu
 cd "$(dirname "$0")/../.."
@@ -76,6 +79,17 @@ set -- $(measure quarter "$MOG2RAD" "$WORK/quarter.mog")
 QW=$1 QC=$2 QR=$3
 set -- $(measure obj2mog "$OBJ2MOG" "$WORK/mesh.obj")
 OW=$1 OC=$2 OR=$3
+if [ -n "${BASE_BIN:-}" ]; then
+    set -- $(measure basepipe sh -c "'$BASE_BIN/obj2mog' '$WORK/mesh.obj' | '$BASE_BIN/mog2rad' -o '$WORK/basepipe.rad'")
+    BPW=$1 BPC=$2 BPR=$3
+    set -- $(measure baseobj2mog "$BASE_BIN/obj2mog" "$WORK/mesh.obj")
+    BOW=$1 BOC=$2 BOR=$3
+    set -- $(measure basemog2rad "$BASE_BIN/mog2rad" "$WORK/mesh.mog")
+    BMW=$1 BMC=$2 BMR=$3
+    # Same bytes as before, apart from the provenance line naming the output.
+    cmp -s "$WORK/baseobj2mog.out" "$WORK/obj2mog.out" || { echo "obj2mog output differs from BASE_BIN's" >&2; exit 1; }
+    cmp -s "$WORK/basemog2rad.out" "$WORK/mog2rad.out" || { echo "mog2rad output differs from BASE_BIN's" >&2; exit 1; }
+fi
 RB=$(wc -c < "$WORK/obj2rad.out")
 MB=$(wc -c < "$WORK/pipe.rad")
 # The two outputs must be the same scene: same number of polygons.
@@ -96,6 +110,13 @@ row "obj2mog \\| mog2rad (release)" "$PW" "$PC" "$PR" "$MB"
 row "obj2mog alone" "$OW" "$OC" "$OR" "$(wc -c < "$WORK/obj2mog.out")"
 row "mog2rad alone, $NTRI triangles" "$MW" "$MC" "$MR" "$(wc -c < "$WORK/mog2rad.out")"
 row "mog2rad alone, $((NTRI / 4)) triangles" "$QW" "$QC" "$QR" "$(wc -c < "$WORK/quarter.out")"
+if [ -n "${BASE_BIN:-}" ]; then
+    row "before: obj2mog \\| mog2rad" "$BPW" "$BPC" "$BPR" "$(wc -c < "$WORK/basepipe.rad")"
+    row "before: obj2mog alone" "$BOW" "$BOC" "$BOR" "$(wc -c < "$WORK/baseobj2mog.out")"
+    row "before: mog2rad alone, $NTRI triangles" "$BMW" "$BMC" "$BMR" "$(wc -c < "$WORK/basemog2rad.out")"
+    awk -v rw="$RW" -v rc="$RC" -v pw="$BPW" -v pc="$BPC" 'BEGIN {
+        printf "\nBefore (BASE_BIN, same run): pipeline %.1fx wall, %.1fx CPU over obj2rad.\n", rw / pw, rc / pc }'
+fi
 awk -v pw="$PW" -v rw="$RW" -v mw="$MW" -v pr="$PR" -v rr="$RR" -v mr="$MR" -v qr="$QR" -v pc="$PC" -v rc="$RC" -v mc="$MC" 'BEGIN {
     printf "\nSpeed-up over obj2rad (obj2rad time / ours): pipeline %.1fx wall, %.1fx CPU; mog2rad alone %.1fx wall, %.1fx CPU.\n", rw / pw, rc / pc, rw / mw, rc / mc
     printf "Peak memory: pipeline / obj2rad %.2f; mog2rad alone %.1f MiB at full size, %.1f MiB at a quarter.\n", pr / rr, mr / 1024, qr / 1024

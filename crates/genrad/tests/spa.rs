@@ -154,7 +154,7 @@ fn spa_equals_pvlib_live() {
 fn ies_is_within_a_degree_of_spa_at_perth() {
     // The thesis's equations against the accurate sun, daylight hours of a
     // year at Perth: the IES fit is good to about a degree (measured in
-    // docs/benchmarks.d/genrad.md).
+    // docs/benchmarks.md).
     let site = genrad::model::Site::PERTH;
     let mut worst: f64 = 0.0;
     for month in 1..=12 {

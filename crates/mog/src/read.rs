@@ -54,9 +54,9 @@ type Res<T> = Result<T, ReadError>;
 
 /// Every record keyword, the most frequent first (see [`Reader::record`]).
 const KEYWORDS: &[&str] = &[
-    "face", "vertices", "polygon", "material", "object", "sphere", "cylinder", "reducer",
-    "torus", "disc", "matinfo", "define", "enddef", "instance", "units", "up", "north",
-    "origin", "hole", "mog",
+    "face", "vertices", "polygon", "material", "object", "sphere", "cylinder", "reducer", "torus",
+    "disc", "matinfo", "define", "enddef", "instance", "units", "up", "north", "origin", "hole",
+    "mog",
 ];
 
 impl<R: BufRead> Reader<R> {
@@ -852,11 +852,42 @@ mod tests {
     #[test]
     fn fast_numbers_are_exactly_from_str() {
         for t in [
-            "0", "-0", "00", "0.0", "-0.0", "1.", ".5", "-.5", "+1", "1e", "1e+", "e5", "1.5e-7",
-            "2.5E+07", "9007199254740992", "9007199254740993", "9007199254740993.0",
-            "1234567890123456789", "12345678901234567890", "0.1", "0.30000000000000004",
-            "1e22", "1e23", "1e-22", "1e-23", "123456.789e-20", "1e0400", "1e00001", "--1",
-            "1..2", "1.2.3", "1e5e5", "6378137.123", "-0.000001", "4.9e-324", "1x",
+            "0",
+            "-0",
+            "00",
+            "0.0",
+            "-0.0",
+            "1.",
+            ".5",
+            "-.5",
+            "+1",
+            "1e",
+            "1e+",
+            "e5",
+            "1.5e-7",
+            "2.5E+07",
+            "9007199254740992",
+            "9007199254740993",
+            "9007199254740993.0",
+            "1234567890123456789",
+            "12345678901234567890",
+            "0.1",
+            "0.30000000000000004",
+            "1e22",
+            "1e23",
+            "1e-22",
+            "1e-23",
+            "123456.789e-20",
+            "1e0400",
+            "1e00001",
+            "--1",
+            "1..2",
+            "1.2.3",
+            "1e5e5",
+            "6378137.123",
+            "-0.000001",
+            "4.9e-324",
+            "1x",
         ] {
             agrees(t);
         }
@@ -888,7 +919,8 @@ mod tests {
         #[test]
         fn written_numbers_read_back(bits in proptest::prelude::any::<u64>()) {
             let x = f64::from_bits(bits);
-            proptest::prop_assume!(x.is_finite());
+            let x = if x.is_finite() { x } else { f64::from_bits(bits & !(0x7ff << 52)) };
+            let bits = x.to_bits();
             let t = crate::write::fmt_f64(x);
             proptest::prop_assert_eq!(parse_number(&t).map(f64::to_bits), Ok(bits));
         }

@@ -42,14 +42,48 @@ pub fn push_f64(s: &mut String, x: f64) {
     }
     let mut buf = zmij::Buffer::new();
     let t = buf.format_finite(x);
+    if significant_digits(t) > 15 {
+        // With 16 or 17 digits two shortest candidates can be equally near
+        // x, and zmij breaks that tie to even where Rust rounds up
+        // (1873421296123345.25: zmij `.2`, Rust `.3`). With at most 15 the
+        // rounding interval (at most one ulp, x * 2^-52 wide) holds only one
+        // 15-digit decimal, so both must agree. Longer numbers take Rust's
+        // path so that the text stays Rust's to the byte.
+        let a = x.abs();
+        if (1e-5..1e16).contains(&a) {
+            let _ = write!(s, "{x}");
+        } else {
+            let _ = write!(s, "{x:e}");
+        }
+        return;
+    }
+    // A byte search, not `str::split_once("e+")`: a substring searcher is
+    // set up per call, which showed in profiles of mogtri.
+    let b = t.as_bytes();
     if let Some(whole) = t.strip_suffix(".0") {
         s.push_str(whole);
-    } else if let Some((mant, exp)) = t.split_once("e+") {
-        s.push_str(mant);
-        s.push('e');
-        s.push_str(exp);
+    } else if let Some(e) = b
+        .iter()
+        .position(|&c| c == b'e')
+        .filter(|&e| b.get(e + 1) == Some(&b'+'))
+    {
+        s.push_str(&t[..=e]);
+        s.push_str(&t[e + 2..]);
     } else {
         s.push_str(t);
+    }
+}
+
+/// The number of significant digits in zmij's text (`-12340000000.0`: 4,
+/// `0.00125`: 3, `1.5e-7`: 2). The shortest digits never end in 0, so
+/// trailing zeros are the notation's padding.
+fn significant_digits(t: &str) -> usize {
+    let mant = t.split_once('e').map_or(t, |(m, _)| m).as_bytes();
+    let first = mant.iter().position(|&c| (b'1'..=b'9').contains(&c));
+    let last = mant.iter().rposition(|&c| (b'1'..=b'9').contains(&c));
+    match (first, last) {
+        (Some(f), Some(l)) => mant[f..=l].iter().filter(|c| c.is_ascii_digit()).count(),
+        _ => 0,
     }
 }
 
@@ -355,8 +389,10 @@ mod tests {
     proptest::proptest! {
         #[test]
         fn zmij_text_is_rusts_text(bits in proptest::prelude::any::<u64>()) {
+            // Non-finite patterns become finite ones (clearing the exponent)
+            // rather than rejects, so millions of cases can run.
             let x = f64::from_bits(bits);
-            proptest::prop_assume!(x.is_finite());
+            let x = if x.is_finite() { x } else { f64::from_bits(bits & !(0x7ff << 52)) };
             proptest::prop_assert_eq!(fmt_f64(x), std_text(x));
         }
 
@@ -368,11 +404,41 @@ mod tests {
         }
     }
 
+    proptest::proptest! {
+        #[test]
+        fn zmij_text_is_rusts_text_for_15_digits(m in 100_000_000_000_000i64..999_999_999_999_999, e in -320i32..290) {
+            let x: f64 = format!("{m}e{e}").parse().unwrap();
+            proptest::prop_assume!(x.is_finite() && x != 0.0);
+            proptest::prop_assert_eq!(fmt_f64(x), std_text(x));
+        }
+
+        #[test]
+        fn zmij_text_is_rusts_text_for_binary_fractions(k in 1u64..(1 << 53), shift in 0i32..60) {
+            // Few fraction bits: where exact decimal ties can occur.
+            let x = k as f64 * 2f64.powi(shift - 30);
+            proptest::prop_assert_eq!(fmt_f64(x), std_text(x));
+        }
+    }
+
     #[test]
     fn zmij_text_at_the_notation_bounds() {
         for x in [
-            1e-5, 9.999999999999999e-6, 1e16, 9999999999999998.0, 1e15, 123456789012345680.0,
-            f64::MAX, f64::MIN_POSITIVE, 5e-324, -5e-324, 1e22, 1e23, 0.3, 2.0f64.powi(60),
+            // A tie between two 17-digit candidates (found by the proptest).
+            f64::from_bits(14058724522580440901),
+            1e-5,
+            9.999999999999999e-6,
+            1e16,
+            9999999999999998.0,
+            1e15,
+            123456789012345680.0,
+            f64::MAX,
+            f64::MIN_POSITIVE,
+            5e-324,
+            -5e-324,
+            1e22,
+            1e23,
+            0.3,
+            2.0f64.powi(60),
         ] {
             assert_eq!(fmt_f64(x), std_text(x), "{x:e}");
             assert_eq!(fmt_f64(-x), std_text(-x), "{x:e}");
