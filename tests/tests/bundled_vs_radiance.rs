@@ -114,3 +114,39 @@ fn tree_illuminance_matches_rtrace() {
         "sensors not shadowed: {theirs:?}"
     );
 }
+
+#[test]
+fn genrad_skies_render_with_no_raypath_set() {
+    // The README's pipeline on a machine without Radiance: no RAYPATH, yet
+    // the perezlum.cal that genrad's Perez sky names is found in the
+    // toolchain's own libraries/.
+    use std::process::{Command, Stdio};
+    let dir = tempfile::tempdir().unwrap();
+    let sky = Command::new(program("genrad"))
+        .args(["3", "4", "11", "-t", "2.75", "-O", "0", "--emit", "--scene"])
+        .output()
+        .unwrap();
+    assert!(
+        sky.status.success(),
+        "{}",
+        String::from_utf8_lossy(&sky.stderr)
+    );
+    std::fs::write(dir.path().join("sky.rad"), &sky.stdout).unwrap();
+    let mut rt = Command::new(program("radtrace"));
+    rt.args(["--lux", "-ab", "1", "-ad", "256", "sky.rad"])
+        .current_dir(dir.path())
+        .env_remove("RAYPATH")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped());
+    let out = testkit::run_with_stdin(&mut rt, Some(b"0 0 0 0 0 1\n"));
+    assert!(
+        out.status.success(),
+        "radtrace: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let lux: f64 = String::from_utf8_lossy(&out.stdout).trim().parse().unwrap();
+    // Perth, 4 March 11:00, turbidity 2.75: 995 W/m2 direct normal at 57.7
+    // degrees and 102 W/m2 diffuse, through Perez's luminous efficacy,
+    // about 100 klx on the ground (the unobstructed horizontal).
+    assert!((90_000.0..115_000.0).contains(&lux), "{lux} lux");
+}

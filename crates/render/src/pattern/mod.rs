@@ -21,7 +21,7 @@ mod xform;
 use std::cell::RefCell;
 use std::collections::{BTreeMap, HashMap};
 use std::fmt;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex};
 
 use glam::DVec3;
@@ -105,12 +105,25 @@ pub struct Files {
 
 /// Radiance's default library path when RAYPATH is not set.
 const DEFAULT_RAYPATH: &str = ".:/usr/local/lib/ray";
+/// The workspace's `libraries/`, where this crate was built from.
+const BUNDLED_LIBRARIES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../libraries");
 
 impl Files {
     /// The library path from `RAYPATH` (colon separated, as Radiance
     /// reads it), or Radiance's default `.:/usr/local/lib/ray`.
+    ///
+    /// Without RAYPATH, the toolchain's own `libraries/` (our skybright.cal
+    /// and perezlum.cal) follows Radiance's default, so the skies genrad
+    /// writes render with no Radiance install and no setting. A RAYPATH set
+    /// by the user is taken as it is, as Radiance takes it.
     pub fn from_env() -> Files {
-        let rp = std::env::var("RAYPATH").unwrap_or_else(|_| DEFAULT_RAYPATH.to_string());
+        let rp = match std::env::var("RAYPATH") {
+            Ok(rp) => rp,
+            Err(_) if Path::new(BUNDLED_LIBRARIES).is_dir() => {
+                format!("{DEFAULT_RAYPATH}:{BUNDLED_LIBRARIES}")
+            }
+            Err(_) => DEFAULT_RAYPATH.to_string(),
+        };
         Files::with_path(
             rp.split(':')
                 .map(|d| {
