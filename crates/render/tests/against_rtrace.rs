@@ -5,53 +5,12 @@
 //! material formulas themselves are checked: plastic, metal and trans with
 //! the Gaussian specular lobe, glass, dielectric, mirror, trans shadows.
 
-use render::run::{self, Config, Quantity};
+use render::run::Quantity;
 use render::trace::Options;
-use std::path::Path;
 
-fn ours(dir: &Path, scene: &str, rays: &str, q: Quantity, opts: Options) -> Vec<f64> {
-    let f = dir.join("scene.rad");
-    std::fs::write(&f, scene).unwrap();
-    let cfg = Config {
-        files: vec![f],
-        options: opts,
-        quantity: q,
-        chunk: 64,
-        threads: Some(2),
-    };
-    let mut out = Vec::new();
-    run::run(&cfg, &mut rays.as_bytes(), "rays", &mut out).unwrap();
-    String::from_utf8(out)
-        .unwrap()
-        .split_whitespace()
-        .map(|w| w.parse().unwrap())
-        .collect()
-}
+mod common;
 
-fn theirs(rad: &testkit::Radiance, dir: &Path, scene: &str, rays: &str, args: &[&str]) -> Vec<f64> {
-    let f = dir.join("scene.rad");
-    std::fs::write(&f, scene).unwrap();
-    let oct = rad.run("oconv", &[f.to_str().unwrap()], None);
-    let octf = dir.join("scene.oct");
-    std::fs::write(&octf, oct).unwrap();
-    let mut a: Vec<&str> = vec!["-h"];
-    a.extend_from_slice(args);
-    a.push(octf.to_str().unwrap());
-    rad.run("rtrace", &a, Some(rays.as_bytes()))
-        .split_whitespace()
-        .map(|w| w.parse().unwrap())
-        .collect()
-}
-
-fn compare(name: &str, a: &[f64], b: &[f64], rel: f64, abs: f64) {
-    assert_eq!(a.len(), b.len(), "{name}: value counts differ");
-    for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        assert!(
-            (x - y).abs() <= abs + rel * x.abs().max(y.abs()),
-            "{name}: value {i}: ours {x}, rtrace {y}\nours   {a:?}\nrtrace {b:?}"
-        );
-    }
-}
+use common::{compare, ours, theirs};
 
 const SUN: &str =
     "void light solar 0 0 3 1e6 1e6 1e6\nsolar source sun 0 0 4 -0.3 0.2 0.9327 0.5\n";

@@ -4,55 +4,32 @@
 //! both (`-ab 0`, the sun aimed at its centre), so the tolerance is 1 %.
 
 use glam::DVec3;
-use render::run::{self, Config, Quantity};
+use render::run::Quantity;
 use render::trace::Options;
 use std::path::Path;
 
+mod common;
+
+use common::compare;
+
 fn ours(dir: &Path, scene: &str, rays: &str, q: Quantity, dr: u32) -> Vec<f64> {
-    let f = dir.join("scene.rad");
-    std::fs::write(&f, scene).unwrap();
-    let cfg = Config {
-        files: vec![f],
-        options: Options {
+    common::ours(
+        dir,
+        scene,
+        rays,
+        q,
+        Options {
             dr,
             ..Options::default()
         },
-        quantity: q,
-        chunk: 64,
-        threads: Some(2),
-    };
-    let mut out = Vec::new();
-    run::run(&cfg, &mut rays.as_bytes(), "rays", &mut out).unwrap();
-    String::from_utf8(out)
-        .unwrap()
-        .split_whitespace()
-        .map(|w| w.parse().unwrap())
-        .collect()
+    )
 }
 
+/// rtrace deterministic: no interreflection, the sun aimed at its centre.
 fn theirs(rad: &testkit::Radiance, dir: &Path, scene: &str, rays: &str, args: &[&str]) -> Vec<f64> {
-    let f = dir.join("scene.rad");
-    std::fs::write(&f, scene).unwrap();
-    let oct = rad.run("oconv", &[f.to_str().unwrap()], None);
-    let octf = dir.join("scene.oct");
-    std::fs::write(&octf, oct).unwrap();
-    let mut a: Vec<&str> = vec!["-h", "-ab", "0", "-dj", "0"];
+    let mut a: Vec<&str> = vec!["-ab", "0", "-dj", "0"];
     a.extend_from_slice(args);
-    a.push(octf.to_str().unwrap());
-    rad.run("rtrace", &a, Some(rays.as_bytes()))
-        .split_whitespace()
-        .map(|w| w.parse().unwrap())
-        .collect()
-}
-
-fn compare(name: &str, a: &[f64], b: &[f64], rel: f64, abs: f64) {
-    assert_eq!(a.len(), b.len(), "{name}: value counts differ");
-    for (i, (x, y)) in a.iter().zip(b).enumerate() {
-        assert!(
-            (x - y).abs() <= abs + rel * x.abs().max(y.abs()),
-            "{name}: value {i}: ours {x}, rtrace {y}\nours   {a:?}\nrtrace {b:?}"
-        );
-    }
+    common::theirs(rad, dir, scene, rays, &a)
 }
 
 fn p3(v: DVec3) -> String {
