@@ -3,7 +3,7 @@
 //!
 //! It holds one line of look-ahead (a polygon's `hole` sub-records follow it)
 //! and the record being built, so memory does not grow with the stream. Lines
-//! are split into tokens by a byte loop; numbers are converted by
+//! are split into tokens by nom's byte combinators; numbers are converted by
 //! `f64::from_str`, which accepts exactly the format's decimal grammar (and
 //! the words inf and nan, refused as non-finite) and rounds correctly, so
 //! write-then-read is the identity, after an exact fast path for short
@@ -16,6 +16,8 @@ use crate::error::ReadError;
 use crate::grammar::Grammar;
 use crate::record::*;
 use glam::DVec3;
+use nom::bytes::complete::take_till1;
+use nom::character::complete::space0;
 use nom::number::complete::recognize_float;
 use std::io::BufRead;
 use std::sync::Arc;
@@ -677,24 +679,23 @@ impl<R: BufRead> Iterator for Reader<R> {
 }
 
 /// Splits a line into the byte ranges of its blank-separated tokens (blanks
-/// are spaces and tabs only). A plain byte loop: this runs on every line of
-/// every stream, and both separators are ASCII, so no UTF-8 decoding is needed.
+/// are spaces and tabs only, nom's `space0`). The combinators run on the
+/// line's bytes: both separators are ASCII, so no UTF-8 decoding is needed on
+/// this path, which every line of every stream takes.
 fn split_tokens(line: &str, out: &mut Vec<(usize, usize)>) {
     out.clear();
-    let b = line.as_bytes();
-    let mut i = 0;
-    while i < b.len() {
-        while i < b.len() && (b[i] == b' ' || b[i] == b'\t') {
-            i += 1;
-        }
-        if i == b.len() {
+    let bytes = line.as_bytes();
+    let mut rest = bytes;
+    loop {
+        let Ok((r, _)) = space0::<_, ()>(rest) else {
             break;
-        }
-        let start = i;
-        while i < b.len() && b[i] != b' ' && b[i] != b'\t' {
-            i += 1;
-        }
-        out.push((start, i));
+        };
+        let Ok((r2, tok)) = take_till1::<_, _, ()>(|c: u8| c == b' ' || c == b'\t')(r) else {
+            break;
+        };
+        let start = bytes.len() - r.len();
+        out.push((start, start + tok.len()));
+        rest = r2;
     }
 }
 
