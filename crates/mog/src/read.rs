@@ -686,10 +686,7 @@ fn split_tokens(line: &str, out: &mut Vec<(usize, usize)>) {
     out.clear();
     let bytes = line.as_bytes();
     let mut rest = bytes;
-    loop {
-        let Ok((r, _)) = space0::<_, ()>(rest) else {
-            break;
-        };
+    while let Ok((r, _)) = space0::<_, ()>(rest) {
         let Ok((r2, tok)) = take_till1::<_, _, ()>(|c: u8| c == b' ' || c == b'\t')(r) else {
             break;
         };

@@ -652,14 +652,8 @@ impl<'a> Tracer<'a> {
             let (u, v) = pnorm.any_orthonormal_pair();
             if has_refl && !rblt {
                 for _ in 0..10 {
-                    let phi = TAU * rng.next_f64();
-                    let r1 = rng.next_f64();
-                    let d = if r1 <= FTINY {
-                        1.0
-                    } else {
-                        (alpha2 * -r1.ln()).sqrt()
-                    };
-                    let hv = pnorm + (u * phi.cos() + v * phi.sin()) * d;
+                    let (off, d) = gauss_offset(rng, alpha2, u, v);
+                    let hv = pnorm + off;
                     let k = -2.0 * hv.dot(ray.dir) / (1.0 + d * d);
                     let dir = ray.dir + hv * k;
                     if dir.dot(n) <= FTINY {
@@ -671,14 +665,8 @@ impl<'a> Tracer<'a> {
             }
             if has_tran && !tblt {
                 for _ in 0..10 {
-                    let phi = TAU * rng.next_f64();
-                    let r1 = rng.next_f64();
-                    let d = if r1 <= FTINY {
-                        1.0
-                    } else {
-                        (alpha2 * -r1.ln()).sqrt()
-                    };
-                    let dir = prdir + (u * phi.cos() + v * phi.sin()) * d;
+                    let (off, _) = gauss_offset(rng, alpha2, u, v);
+                    let dir = prdir + off;
                     if dir.dot(n) >= -FTINY {
                         continue;
                     }
@@ -1634,6 +1622,21 @@ pub fn square_to_disk(u: f64, v: f64) -> (f64, f64) {
         (b, PI / 2.0 - (PI / 4.0) * (a / b))
     };
     (r * phi.cos(), r * phi.sin())
+}
+
+/// One sample of Radiance's Gaussian specular lobe (gaussamp): a tangent
+/// offset of length `d = sqrt(-alpha2 ln r)` in a uniform direction of the
+/// (u, v) plane. Returns the offset and `d`. Draws phi first, then r, as
+/// rtrace does, so a sample sequence is the same wherever it is used.
+fn gauss_offset(rng: &mut Rng, alpha2: f64, u: DVec3, v: DVec3) -> (DVec3, f64) {
+    let phi = TAU * rng.next_f64();
+    let r1 = rng.next_f64();
+    let d = if r1 <= FTINY {
+        1.0
+    } else {
+        (alpha2 * -r1.ln()).sqrt()
+    };
+    ((u * phi.cos() + v * phi.sin()) * d, d)
 }
 
 #[cfg(test)]

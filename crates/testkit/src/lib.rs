@@ -195,7 +195,10 @@ pub fn numeric_diff(expected: &str, actual: &str, tol: Tol, skip_comments: bool)
         match (te.parse::<f64>(), ta.parse::<f64>()) {
             (Ok(x), Ok(y)) => {
                 let d = (x - y).abs();
-                if !(d <= tol.abs + tol.rel * x.abs().max(y.abs())) {
+                // Negated on purpose: a NaN on either side must count as a difference.
+                #[allow(clippy::neg_cmp_op_on_partial_ord)]
+                let differs = !(d <= tol.abs + tol.rel * x.abs().max(y.abs()));
+                if differs {
                     return Some(format!(
                         "token {k}: expected {te} (line {le}), got {ta} (line {la}), difference {d:e}"
                     ));

@@ -54,16 +54,20 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run(args: &Args) -> Result<(), Failure> {
-    let (name, input) = cliutil::open_input(args.file.as_deref())?;
-    let reader = mog::read::Reader::new(input, &name);
-    let out = cliutil::Output::create(args.output.as_deref())?;
-    let mut writer = mog::write::Writer::new(out, &cliutil::provenance_line(PROG))?;
-    let mut warnings = cliutil::Warnings::new(PROG, args.strict);
-    let mut sink = |kind: &str, msg: &str| warnings.warn(kind, msg).map_err(|f| f.to_string());
-    mog::geom::filter::punch_stream(reader, &mut writer, args.keyhole, &mut sink)
-        .map_err(common::failure)?;
-    warnings.summarize();
-    writer.into_inner().finish()
+    let (file, output) = (args.file.as_deref(), args.output.as_deref());
+    common::filter(
+        PROG,
+        file,
+        output,
+        args.strict,
+        |reader, writer, warnings, _| {
+            let mut sink =
+                |kind: &str, msg: &str| warnings.warn(kind, msg).map_err(|f| f.to_string());
+            mog::geom::filter::punch_stream(reader, writer, args.keyhole, &mut sink)
+                .map_err(common::failure)?;
+            Ok(())
+        },
+    )
 }
 
 #[cfg(test)]

@@ -1,5 +1,5 @@
 use clap::Parser;
-use cliutil::{Failure, Warnings};
+use cliutil::Failure;
 use std::path::PathBuf;
 
 mod common;
@@ -63,47 +63,50 @@ fn main() -> std::process::ExitCode {
 }
 
 fn run(args: &Args) -> Result<(), Failure> {
-    let (name, input) = cliutil::open_input(args.file.as_deref())?;
-    let reader = mog::read::Reader::new(input, &name);
-    let out = cliutil::Output::create(args.output.as_deref())?;
-    let mut w = mog::write::Writer::new(out, &cliutil::provenance_line(PROG))?;
-    let mut warnings = Warnings::new(PROG, args.strict);
-    if args.unshare {
-        let st = mog::share::unshare(reader, &mut w).map_err(common::failure)?;
-        if st.attributes_lost > 0 {
-            warnings.warn(
+    let (file, output) = (args.file.as_deref(), args.output.as_deref());
+    common::filter(
+        PROG,
+        file,
+        output,
+        args.strict,
+        |reader, w, warnings, name| {
+            if args.unshare {
+                let st = mog::share::unshare(reader, w).map_err(common::failure)?;
+                if st.attributes_lost > 0 {
+                    warnings.warn(
                 "attributes",
                 &format!("{name}: {} faces lost their vertex normals or texture coordinates (a polygon has none)", st.attributes_lost),
             )?;
-        }
-    } else {
-        let opts = mog::share::ShareOptions {
-            tolerance: args.tolerance,
-            max_vertices: args.max_vertices,
-        };
-        let st = mog::share::share(reader, &mut w, &opts).map_err(common::failure)?;
-        if st.with_holes > 0 {
-            warnings.warn(
+                }
+            } else {
+                let opts = mog::share::ShareOptions {
+                    tolerance: args.tolerance,
+                    max_vertices: args.max_vertices,
+                };
+                let st = mog::share::share(reader, w, &opts).map_err(common::failure)?;
+                if st.with_holes > 0 {
+                    warnings.warn(
                 "holes",
                 &format!(
                     "{name}: {} polygons with holes passed through unshared (a face has no holes: run mogtri or mogpunch --keyhole first)",
                     st.with_holes
                 ),
             )?;
-        }
-        if st.collapsed > 0 {
-            warnings.warn(
-                "collapsed",
-                &format!(
+                }
+                if st.collapsed > 0 {
+                    warnings.warn(
+                        "collapsed",
+                        &format!(
                     "{name}: {} polygons fell below 3 vertices when welded and were dropped",
                     st.collapsed
                 ),
-            )?;
-        }
-    }
-    w.finish()?;
-    warnings.summarize();
-    w.into_inner().finish()
+                    )?;
+                }
+            }
+            w.finish()?;
+            Ok(())
+        },
+    )
 }
 
 #[cfg(test)]
