@@ -22,9 +22,13 @@
 //! ```
 #![warn(missing_docs)]
 
+pub mod dryrun;
 pub mod options;
 pub mod radmap;
+pub mod report;
 pub mod rif;
+pub mod run;
+pub mod stages;
 pub mod steps;
 
 use options::{Lens, Options, View, ZoneKind};
@@ -166,6 +170,50 @@ pub fn views(o: &Options, zone_box: ([f64; 3], [f64; 3])) -> Vec<View> {
         xvista: 60.0,
         yvista: 40.0,
     }]
+}
+
+/// `--dry-run`: the pipeline of small programs a run stands for.
+pub fn dry_run(
+    dir: &std::path::Path,
+    settings: &run::RunSettings,
+) -> Result<String, run::RunError> {
+    let opath = dir.join(OPTIONS_FILE);
+    let text = std::fs::read_to_string(&opath).map_err(|error| run::RunError::Io {
+        path: opath.clone(),
+        error,
+    })?;
+    let o = options::parse(&text, &opath.display().to_string()).map_err(run::RunError::Options)?;
+    let model = o.model.clone().unwrap_or_default();
+    let format = std::fs::read(dir.join(&model))
+        .ok()
+        .and_then(|b| detect_format(&b, &model))
+        .unwrap_or(ModelFormat::Eagle);
+    let when = if o.use_today {
+        settings.now.unwrap_or_else(|| run::site_now(o.meridian))
+    } else {
+        (o.month, o.day, o.hour, o.minute)
+    };
+    let zone = o.bbox.unwrap_or(([0.0; 3], [1.0; 3]));
+    let s = radmap::settings(&radmap::RadInput {
+        quality: o.quality,
+        detail: o.detail,
+        variability: o.variability,
+        penumbras: o.penumbras,
+        indirect: o.indirect,
+        zone: o.zone,
+        zone_box: zone,
+        cube_size: (0..3).map(|i| zone.1[i] - zone.0[i]).fold(0.0, f64::max),
+        exposure: Some(o.exposure),
+        ambfile: None,
+        resolution: (o.xres, o.yres),
+    });
+    Ok(dryrun::pipeline(
+        &o,
+        settings.mode,
+        format,
+        when,
+        &s.render_string(),
+    ))
 }
 
 #[cfg(test)]

@@ -296,6 +296,9 @@ pub struct Options {
     pub model: Option<String>,
     /// `files.name`: the stem of every output (default: the model's stem).
     pub name: Option<String>,
+    /// `files.materials`: the project's own material files (Radiance
+    /// definitions), read before the library, so they override it.
+    pub materials: Vec<String>,
     /// `image.xres`: picture width, pixels (192).
     pub xres: u32,
     /// `image.yres`: picture height, pixels (144).
@@ -358,6 +361,10 @@ pub struct Options {
     pub workplane_height: f64,
     /// `report.spacing`: sensor grid spacing (0.5).
     pub grid_spacing: f64,
+    /// `report.bounces`: ambient bounces of the report's numbers (3): the
+    /// report never uses rad's ambient guess (`-av`), so light that reaches
+    /// the work plane only by interreflection needs bounces to count.
+    pub report_bounces: u32,
     /// `report.sensors`: a file of sensor points (x y z dx dy dz per line)
     /// instead of the grid.
     pub sensors: Option<String>,
@@ -368,6 +375,7 @@ impl Default for Options {
         Options {
             model: None,
             name: None,
+            materials: Vec::new(),
             xres: 192,
             yres: 144,
             exposure: 1.0,
@@ -397,6 +405,7 @@ impl Default for Options {
             views: Vec::new(),
             workplane_height: 0.85,
             grid_spacing: 0.5,
+            report_bounces: 3,
             sensors: None,
         }
     }
@@ -412,7 +421,7 @@ const TABLES: [&str; 8] = [
     "view",
     "report",
 ];
-const FILES_KEYS: [&str; 2] = ["model", "name"];
+const FILES_KEYS: [&str; 3] = ["model", "name", "materials"];
 const IMAGE_KEYS: [&str; 4] = ["xres", "yres", "exposure", "indirect"];
 const DAYLIGHT_KEYS: [&str; 14] = [
     "use_daylight",
@@ -440,7 +449,7 @@ const MISC_KEYS: [&str; 5] = [
     "conversion_options",
 ];
 const VIEW_KEYS: [&str; 7] = ["name", "lens", "eye", "focus", "up", "xvista", "yvista"];
-const REPORT_KEYS: [&str; 3] = ["height", "spacing", "sensors"];
+const REPORT_KEYS: [&str; 4] = ["height", "spacing", "bounces", "sensors"];
 
 /// Days in each month of a non-leap year (29 February is allowed).
 const MONTH_DAYS: [u32; 12] = [31, 29, 31, 30, 31, 30, 31, 31, 30, 31, 30, 31];
@@ -623,6 +632,23 @@ impl<'a, 'i> Section<'a, 'i> {
         }
     }
 
+    fn strings(&self, key: &str) -> Result<Option<Vec<String>>, OptionsError> {
+        let Some(v) = self.get(key) else {
+            return Ok(None);
+        };
+        let DeValue::Array(items) = v.get_ref() else {
+            return Err(self.wrong(key, v, "a list of strings"));
+        };
+        let mut out = Vec::new();
+        for item in items.iter() {
+            match item.get_ref() {
+                DeValue::String(s) => out.push(s.to_string()),
+                _ => return Err(self.wrong(key, item, "a string")),
+            }
+        }
+        Ok(Some(out))
+    }
+
     fn choice<T>(
         &self,
         key: &str,
@@ -767,6 +793,7 @@ pub fn parse(src: &str, file: &str) -> Result<Options, OptionsError> {
     if let Some(s) = section("files") {
         s.check_keys(&FILES_KEYS)?;
         o.model = s.string("model")?.map(|x| x.0);
+        o.materials = s.strings("materials")?.unwrap_or_default();
         if let Some((name, span)) = s.string("name")? {
             if name.is_empty()
                 || !name
@@ -1075,6 +1102,9 @@ pub fn parse(src: &str, file: &str) -> Result<Options, OptionsError> {
         o.grid_spacing = s
             .num("spacing", 1e-6, 1e6, "model units")?
             .unwrap_or(o.grid_spacing);
+        o.report_bounces = s
+            .int("bounces", 0, 100, "bounces")?
+            .unwrap_or(o.report_bounces);
         o.sensors = s.string("sensors")?.map(|x| x.0);
     }
     Ok(o)
@@ -1124,6 +1154,17 @@ impl Options {
             Some(m) => s.push_str(&format!("model = {}\n", toml_string(m))),
             None => s.push_str("# model = \"model.asc\"\n"),
         }
+        s.push_str(
+            "# the project's own material files (Radiance definitions), read before the library\n",
+        );
+        s.push_str(&format!(
+            "materials = [{}]\n",
+            self.materials
+                .iter()
+                .map(|m| toml_string(m))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
         s.push_str("# stem of every output file (default: the model's file stem)\n");
         match &self.name {
             Some(n) => s.push_str(&format!("name = {}\n", toml_string(n))),
@@ -1316,6 +1357,7 @@ mod tests {
         let mut o = Options::default();
         o.model = Some("reception \"v2\".asc".into());
         o.name = Some("recept-rad".into());
+        o.materials = vec!["../materials.rad".into(), "mine.rad".into()];
         o.sky = SkyKind::Perez;
         o.sun = false;
         o.use_today = false;

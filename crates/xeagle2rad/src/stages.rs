@@ -1,0 +1,473 @@
+//! The stages a run chains, each a call into the toolchain's libraries, in
+//! memory: import (eagle2mog / obj2mog / gltf2mog), the thesis's filter
+//! chain (mogpunch | mogtri | mogshare), mog2rad, genrad's sky, and the
+//! bundled renderer's illuminance at sensors.
+
+use std::collections::BTreeSet;
+use std::fmt;
+use std::path::Path;
+
+use crate::options::{Options, SkyKind};
+use crate::report::Sensor;
+use crate::ModelFormat;
+
+/// A failed stage: which, and what (the message carries the input's
+/// `file:line:col` where the stage knows it).
+#[derive(Debug, Clone, PartialEq)]
+pub struct StageError {
+    /// The stage's name (`import`, `geometry`, `sky`, `render`, ...).
+    pub stage: &'static str,
+    /// What went wrong.
+    pub message: String,
+}
+
+impl fmt::Display for StageError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}: {}", self.stage, self.message)
+    }
+}
+
+impl std::error::Error for StageError {}
+
+fn err(stage: &'static str, message: impl fmt::Display) -> StageError {
+    StageError {
+        stage,
+        message: message.to_string(),
+    }
+}
+
+/// The model converted: Radiance geometry and what the later steps need.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Geometry {
+    /// The model as MOG text (what `eagle2mog` would print).
+    pub mog: Vec<u8>,
+    /// Radiance primitives of the whole model (what `mog2rad` prints).
+    pub rad: Vec<u8>,
+    /// The material codes its surfaces use.
+    pub codes: BTreeSet<String>,
+    /// Its exact extent, metres (moginfo's box).
+    pub bbox: ([f64; 3], [f64; 3]),
+    /// Counted warnings of every stage, `stage: message`.
+    pub warnings: Vec<String>,
+}
+
+fn mog_text(records: &[mog::record::Record], provenance: &str) -> Result<Vec<u8>, StageError> {
+    let mut w = mog::write::Writer::new(Vec::new(), provenance).map_err(|e| err("import", e))?;
+    for r in records {
+        w.write(r).map_err(|e| err("import", e))?;
+    }
+    w.finish().map_err(|e| err("import", e))?;
+    Ok(w.into_inner())
+}
+
+/// Imports a model file's bytes as MOG text. `path` names it in messages
+/// and locates what it refers to (`.mtl` libraries, glTF buffers).
+pub fn import(
+    bytes: &[u8],
+    path: &Path,
+    format: ModelFormat,
+) -> Result<(Vec<u8>, Vec<String>), StageError> {
+    let name = path.display().to_string();
+    let mut warnings = Vec::new();
+    let mog = match format {
+        ModelFormat::Mog => bytes.to_vec(),
+        ModelFormat::Eagle => {
+            let c = eagle2mog::convert(bytes, &name, &eagle2mog::Options::default())
+                .map_err(|e| err("import", e))?;
+            warnings.extend(c.warnings.iter().map(|w| format!("import: {}", w.message)));
+            mog_text(&c.records, &format!("# eagle2mog {name}"))?
+        }
+        ModelFormat::Obj => {
+            let opts = obj2mog::Options {
+                base_dir: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+                ..obj2mog::Options::default()
+            };
+            let c = obj2mog::convert_text(bytes, &name, &opts).map_err(|e| err("import", e))?;
+            warnings.extend(c.warnings.iter().map(|w| format!("import: {}", w.message)));
+            let mut records = Vec::new();
+            c.for_each_record(|r| {
+                records.push(r.clone());
+                Ok(())
+            })
+            .map_err(|e| err("import", e))?;
+            mog_text(&records, &format!("# obj2mog {name}"))?
+        }
+        ModelFormat::Gltf | ModelFormat::Glb => {
+            let c =
+                gltf2mog::convert_bytes(bytes, &name, path.parent(), &gltf2mog::Options::default())
+                    .map_err(|e| err("import", e))?;
+            warnings.extend(c.warnings.iter().map(|w| format!("import: {}", w.message)));
+            mog_text(&c.records, &format!("# gltf2mog {name}"))?
+        }
+    };
+    Ok((mog, warnings))
+}
+
+/// The thesis's filter chain and mog2rad over a MOG stream.
+pub fn geometry(mog_bytes: Vec<u8>, name: &str) -> Result<Geometry, StageError> {
+    let mut warnings = Vec::new();
+    let info = mog::info::info(mog::read::Reader::new(&mog_bytes[..], name))
+        .map_err(|e| err("geometry", e))?;
+    let codes: BTreeSet<String> = info.materials.keys().cloned().collect();
+    let bbox = (info.bbox.min.to_array(), info.bbox.max.to_array());
+
+    let mut punched =
+        mog::write::Writer::new(Vec::new(), "# mogpunch").map_err(|e| err("geometry", e))?;
+    {
+        let mut sink = |_kind: &str, m: &str| -> Result<(), String> {
+            warnings.push(format!("mogpunch: {m}"));
+            Ok(())
+        };
+        mog::geom::filter::punch_stream(
+            mog::read::Reader::new(&mog_bytes[..], name),
+            &mut punched,
+            false,
+            &mut sink,
+        )
+        .map_err(|e| err("geometry", e))?;
+    }
+    let punched = punched.into_inner();
+    let mut tri =
+        mog::write::Writer::new(Vec::new(), "# mogtri").map_err(|e| err("geometry", e))?;
+    {
+        let mut sink = |_kind: &str, m: &str| -> Result<(), String> {
+            warnings.push(format!("mogtri: {m}"));
+            Ok(())
+        };
+        mog::geom::filter::triangulate_stream(
+            mog::read::Reader::new(&punched[..], name),
+            &mut tri,
+            &mut sink,
+        )
+        .map_err(|e| err("geometry", e))?;
+    }
+    let tri = tri.into_inner();
+    let mut shared =
+        mog::write::Writer::new(Vec::new(), "# mogshare").map_err(|e| err("geometry", e))?;
+    mog::share::share(
+        mog::read::Reader::new(&tri[..], name),
+        &mut shared,
+        &mog::share::ShareOptions::default(),
+    )
+    .map_err(|e| err("geometry", e))?;
+    let shared = shared.into_inner();
+    let mut rad = Vec::new();
+    {
+        let mut sink = |_kind: &str, m: &str| -> Result<(), String> {
+            warnings.push(format!("mog2rad: {m}"));
+            Ok(())
+        };
+        mog2rad::convert(
+            &shared[..],
+            name,
+            &mut rad,
+            &mog2rad::Options::default(),
+            "# mog2rad",
+            &mut sink,
+        )
+        .map_err(|e| err("geometry", e))?;
+    }
+    Ok(Geometry {
+        mog: mog_bytes,
+        rad,
+        codes,
+        bbox,
+        warnings,
+    })
+}
+
+/// The genrad request the daylight panel describes, at a clock time.
+pub fn genrad_request(o: &Options, month: u32, day: u32, hour: f64) -> genrad::Request {
+    let mut req = genrad::Request::perth(month, day, hour);
+    req.site = genrad::model::Site {
+        latitude: o.latitude,
+        longitude: o.longitude,
+        meridian: o.meridian,
+        height: o.elevation,
+    };
+    req.turbidity = o.turbidity;
+    use genrad::SkyType as T;
+    let (sky, generator) = match (o.sky, o.sun) {
+        (SkyKind::Clear, true) => (T::Sunny, genrad::Generator::Gensky),
+        (SkyKind::Clear, false) => (T::ClearNoSun, genrad::Generator::Gensky),
+        (SkyKind::Intermediate, true) => (T::IntermediateSun, genrad::Generator::Gensky),
+        (SkyKind::Intermediate, false) => (T::Intermediate, genrad::Generator::Gensky),
+        (SkyKind::Overcast, _) => (T::Overcast, genrad::Generator::Gensky),
+        // The thesis's 7.4 case: the Perez sky from genrad's overcast
+        // numbers when the sun does not shine.
+        (SkyKind::Perez, true) => (
+            T::Sunny,
+            genrad::Generator::Gendaylit(genrad::sky::PerezUnits::Visible),
+        ),
+        (SkyKind::Perez, false) => (
+            T::Overcast,
+            genrad::Generator::Gendaylit(genrad::sky::PerezUnits::Visible),
+        ),
+    };
+    req.sky = sky;
+    req.generator = generator;
+    req
+}
+
+/// genrad's sky as a Radiance scene (sky and ground glows included), with
+/// the evaluation for the report.
+pub fn sky(req: &genrad::Request) -> Result<(String, genrad::Evaluation), StageError> {
+    let ev = genrad::evaluate(req).map_err(|e| err("sky", e))?;
+    let (text, _closure) = genrad::emit(req, &ev, true).map_err(|e| err("sky", e))?;
+    Ok((text, ev))
+}
+
+/// A CIE overcast sky of the given diffuse horizontal irradiance, for the
+/// daylight factor (only ratios are read from it).
+pub fn overcast_sky(diffuse_horizontal: f64) -> String {
+    let s = genrad::sky::cie_sky(&genrad::sky::CieInput {
+        altitude: 45f64.to_radians(),
+        azimuth: 0.0,
+        sky: genrad::sky::CieSky::Overcast,
+        sun: false,
+        direct_horizontal: 0.0,
+        diffuse_horizontal,
+        ground_reflectance: genrad::DEFAULT_GROUND_REFLECTANCE,
+        exact_norm: true,
+    });
+    let mut out = String::from("# CIE overcast sky for the daylight factor\n");
+    genrad::sky::write_sky(&s, None, true, &mut out);
+    out
+}
+
+/// Illuminance (lux) at each sensor from the bundled renderer over scene
+/// files.
+pub fn illuminance(
+    files: &[std::path::PathBuf],
+    options: &render::trace::Options,
+    sensors: &[Sensor],
+) -> Result<Vec<f64>, StageError> {
+    let cfg = render::run::Config {
+        files: files.to_vec(),
+        options: options.clone(),
+        quantity: render::run::Quantity::Lux,
+        chunk: 4096,
+        threads: None,
+    };
+    let mut input = String::new();
+    for s in sensors {
+        input.push_str(&format!(
+            "{} {} {} {} {} {}\n",
+            s.at[0], s.at[1], s.at[2], s.dir[0], s.dir[1], s.dir[2]
+        ));
+    }
+    let mut out = Vec::new();
+    render::run::run(&cfg, &mut input.as_bytes(), "sensors", &mut out)
+        .map_err(|e| err("report", e))?;
+    let text = String::from_utf8_lossy(&out);
+    let mut lux = Vec::with_capacity(sensors.len());
+    for line in text
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+    {
+        let v: Option<f64> = line.split_whitespace().next().and_then(|w| w.parse().ok());
+        match v {
+            Some(v) if v.is_finite() && v >= 0.0 => lux.push(v),
+            _ => {
+                return Err(err(
+                    "report",
+                    format!("renderer wrote '{line}', expected lux"),
+                ))
+            }
+        }
+    }
+    if lux.len() != sensors.len() {
+        return Err(err(
+            "report",
+            format!("{} sensors, {} answers", sensors.len(), lux.len()),
+        ));
+    }
+    Ok(lux)
+}
+
+/// The bundled renderer's controls from rad's mapping, then the user's
+/// `radiance_options` (rtrace spelling) on top. Options the bundled
+/// renderer has no use for (`-dp -dt -dc -ss -ms`: octree and sampling
+/// economies of rpict) are skipped; an unknown word is an error.
+pub fn bundled_options(
+    render_opts: &[(String, Vec<String>)],
+    extra: &str,
+) -> Result<render::trace::Options, StageError> {
+    let mut o = render::trace::Options::default();
+    let mut all: Vec<(String, Vec<String>)> = render_opts.to_vec();
+    let words: Vec<&str> = extra.split_whitespace().collect();
+    let mut i = 0;
+    while i < words.len() {
+        let w = words[i];
+        let n = match w {
+            "-ab" | "-ad" | "-as" | "-aa" | "-ar" | "-lw" | "-lr" | "-ds" | "-dj" | "-st"
+            | "-dr" | "-dp" | "-dt" | "-dc" | "-ss" | "-ms" | "-ps" | "-pt" | "-pj" | "-af" => 1,
+            "-av" => 3,
+            _ => {
+                return Err(err(
+                    "render",
+                    format!("misc.radiance_options: unknown option '{w}'"),
+                ))
+            }
+        };
+        if i + n >= words.len() {
+            return Err(err(
+                "render",
+                format!("misc.radiance_options: '{w}' needs {n} value(s)"),
+            ));
+        }
+        all.push((
+            w.to_string(),
+            words[i + 1..i + 1 + n]
+                .iter()
+                .map(|s| s.to_string())
+                .collect(),
+        ));
+        i += 1 + n;
+    }
+    let num = |opt: &str, a: &[String], k: usize| -> Result<f64, StageError> {
+        a.get(k)
+            .and_then(|x| x.parse::<f64>().ok())
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| {
+                err(
+                    "render",
+                    format!(
+                        "{opt}: expected a number, found '{}'",
+                        a.get(k).map_or("", |s| s)
+                    ),
+                )
+            })
+    };
+    for (opt, a) in &all {
+        match opt.as_str() {
+            "-ab" => o.ab = num(opt, a, 0)?.max(0.0) as u32,
+            "-ad" => o.ad = num(opt, a, 0)?.max(1.0) as u32,
+            "-lw" => o.lw = num(opt, a, 0)?,
+            "-lr" => o.lr = num(opt, a, 0)? as i32,
+            "-av" => o.av = glam::DVec3::new(num(opt, a, 0)?, num(opt, a, 1)?, num(opt, a, 2)?),
+            "-ds" => o.ds = num(opt, a, 0)?,
+            "-dj" => o.dj = num(opt, a, 0)?,
+            "-st" => o.st = num(opt, a, 0)?,
+            "-dr" => o.dr = num(opt, a, 0)?.max(0.0) as u32,
+            _ => {}
+        }
+    }
+    Ok(o)
+}
+
+/// The names a material file defines (materials, patterns, aliases:
+/// everything a surface's modifier may name). Unparsable text defines
+/// nothing; the renderer reports it with its location.
+pub fn defined_materials(text: &str) -> BTreeSet<String> {
+    radscene::parse_str(text, "materials")
+        .map(|prims| prims.into_iter().map(|p| p.ident).collect())
+        .unwrap_or_default()
+}
+
+/// Checks what a material file defines, with the location of a bad line.
+pub fn check_materials(text: &str, name: &str) -> Result<(), StageError> {
+    radscene::parse_str(text, name)
+        .map(|_| ())
+        .map_err(|e| err("materials", e))
+}
+
+/// Illuminance (lux) at each sensor from real Radiance: `oconv` of the
+/// scene files, then `rtrace -h -I` with rad's options, both from PATH.
+pub fn illuminance_radiance(
+    dir: &Path,
+    files: &[String],
+    octree: &str,
+    render_opts: &str,
+    sensors: &[Sensor],
+) -> Result<Vec<f64>, StageError> {
+    use std::io::Write;
+    use std::process::{Command, Stdio};
+    let oct = dir.join(octree);
+    let out = Command::new("oconv")
+        .args(files)
+        .current_dir(dir)
+        .output()
+        .map_err(|e| {
+            err(
+                "report",
+                format!("cannot run oconv (is Radiance on PATH?): {e}"),
+            )
+        })?;
+    if !out.status.success() {
+        return Err(err(
+            "report",
+            format!(
+                "oconv failed: {}",
+                String::from_utf8_lossy(&out.stderr).trim()
+            ),
+        ));
+    }
+    let tmp = crate::steps::stage(&oct, &out.stdout).map_err(|e| err("report", e))?;
+    tmp.persist(&oct).map_err(|e| err("report", e.error))?;
+    let mut child = Command::new("rtrace")
+        .args(["-h", "-I"])
+        .args(render_opts.split_whitespace())
+        .arg(octree)
+        .current_dir(dir)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .map_err(|e| {
+            err(
+                "report",
+                format!("cannot run rtrace (is Radiance on PATH?): {e}"),
+            )
+        })?;
+    let mut input = String::new();
+    for s in sensors {
+        input.push_str(&format!(
+            "{} {} {} {} {} {}\n",
+            s.at[0], s.at[1], s.at[2], s.dir[0], s.dir[1], s.dir[2]
+        ));
+    }
+    if let Some(mut stdin) = child.stdin.take() {
+        // rtrace reads all before it ends; a thread is not needed for a
+        // grid this size, but a failed write must not hang the run.
+        stdin
+            .write_all(input.as_bytes())
+            .map_err(|e| err("report", e))?;
+    }
+    let out = child.wait_with_output().map_err(|e| err("report", e))?;
+    if !out.status.success() {
+        return Err(err(
+            "report",
+            format!(
+                "rtrace failed: {}",
+                String::from_utf8_lossy(&out.stderr).trim()
+            ),
+        ));
+    }
+    let text = String::from_utf8_lossy(&out.stdout);
+    let mut lux = Vec::new();
+    for line in text.lines().filter(|l| !l.trim().is_empty()) {
+        let v: Vec<f64> = line
+            .split_whitespace()
+            .filter_map(|w| w.parse().ok())
+            .collect();
+        if v.len() != 3 {
+            return Err(err(
+                "report",
+                format!("rtrace wrote '{line}', expected r g b"),
+            ));
+        }
+        lux.push(179.0 * (0.265 * v[0] + 0.670 * v[1] + 0.065 * v[2]));
+    }
+    if lux.len() != sensors.len() {
+        return Err(err(
+            "report",
+            format!(
+                "{} sensors, {} answers from rtrace",
+                sensors.len(),
+                lux.len()
+            ),
+        ));
+    }
+    Ok(lux)
+}

@@ -1,0 +1,251 @@
+//! xeagle2rad as a user runs it: init, both, a second run that does no
+//! work, one touched input that reruns only what depends on it, errors that
+//! name the field, and the bundled renderer against real Radiance.
+
+use std::fs;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn bin() -> PathBuf {
+    PathBuf::from(env!("CARGO_BIN_EXE_xeagle2rad"))
+}
+
+fn examples() -> PathBuf {
+    testkit::workspace_root().join("examples")
+}
+
+fn run(args: &[&str], dir: &Path) -> Output {
+    Command::new(bin()).args(args).arg(dir).output().unwrap()
+}
+
+fn text(b: &[u8]) -> String {
+    String::from_utf8_lossy(b).into_owned()
+}
+
+/// A project of the thesis's test room, a fixed date (not today's), and a
+/// light report so the test stays fast.
+fn testroom_project() -> tempfile::TempDir {
+    let dir = tempfile::tempdir().unwrap();
+    fs::copy(
+        examples().join("testroom/testroom.asc"),
+        dir.path().join("testroom.asc"),
+    )
+    .unwrap();
+    fs::copy(
+        examples().join("materials.rad"),
+        dir.path().join("materials.rad"),
+    )
+    .unwrap();
+    let out = Command::new(bin())
+        .args(["init", "--model", "testroom.asc"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let opts = dir.path().join("xeagle2rad.toml");
+    let t = fs::read_to_string(&opts).unwrap();
+    let t = t
+        .replace("materials = []", "materials = [\"materials.rad\"]")
+        .replace("use_today = true", "use_today = false")
+        .replace("month = 3\nday = 21", "month = 3\nday = 4")
+        .replace("hour = 12", "hour = 11")
+        .replace("spacing = 0.5", "spacing = 1")
+        .replace("bounces = 3", "bounces = 2");
+    fs::write(&opts, t).unwrap();
+    dir
+}
+
+fn explain(out: &Output) -> Vec<String> {
+    text(&out.stdout).lines().map(String::from).collect()
+}
+
+#[test]
+fn second_run_does_nothing_and_a_touched_material_reruns_only_its_dependents() {
+    let dir = testroom_project();
+    let first = run(&["both", "--explain"], dir.path());
+    assert!(first.status.success(), "{}", text(&first.stderr));
+    assert_eq!(
+        explain(&first),
+        [
+            "geometry: ran: first run",
+            "materials: ran: first run",
+            "sky: ran: first run",
+            "rif: ran: first run",
+            "report: ran: first run"
+        ]
+    );
+    // Each stage said one line as it started.
+    let err = text(&first.stderr);
+    for s in ["geometry:", "materials:", "sky:", "rif:", "report:"] {
+        assert!(err.contains(&format!("xeagle2rad: {s}")), "{err}");
+    }
+    let report = fs::read_to_string(dir.path().join("testroom_report.md")).unwrap();
+    assert!(
+        report.contains("| min (lux) | mean (lux) | max (lux) |"),
+        "{report}"
+    );
+    assert!(
+        report.contains("Daylight factor (CIE overcast sky)"),
+        "{report}"
+    );
+    assert!(report.contains("4 March 11:00"), "{report}");
+
+    let second = run(&["both", "--explain"], dir.path());
+    assert!(second.status.success());
+    assert!(
+        explain(&second)
+            .iter()
+            .all(|l| l.ends_with("skipped: up to date")),
+        "{:?}",
+        explain(&second)
+    );
+    assert!(
+        text(&second.stderr).contains("nothing to do"),
+        "{}",
+        text(&second.stderr)
+    );
+
+    // A material changes: only the materials and the numbers that use them.
+    let m = dir.path().join("materials.rad");
+    let t = fs::read_to_string(&m)
+        .unwrap()
+        .replacen("0.6 0.6 0.6", "0.5 0.5 0.5", 1);
+    fs::write(&m, t).unwrap();
+    let third = run(&["both", "--explain"], dir.path());
+    assert!(third.status.success(), "{}", text(&third.stderr));
+    assert_eq!(
+        explain(&third),
+        [
+            "geometry: skipped: up to date",
+            "materials: ran: changed: materials materials.rad",
+            "sky: skipped: up to date",
+            "rif: skipped: up to date",
+            "report: ran: changed: scene testroom_materials.rad"
+        ]
+    );
+
+    // An output edited by hand is redone.
+    fs::write(dir.path().join("testroom_sky.rad"), "# edited\n").unwrap();
+    let fourth = run(&["convert", "--explain"], dir.path());
+    assert!(
+        explain(&fourth)
+            .contains(&"sky: ran: output missing or modified: testroom_sky.rad".to_string()),
+        "{:?}",
+        explain(&fourth)
+    );
+}
+
+#[test]
+fn a_bad_value_names_its_field_and_place_and_writes_nothing() {
+    let dir = testroom_project();
+    let opts = dir.path().join("xeagle2rad.toml");
+    let t = fs::read_to_string(&opts)
+        .unwrap()
+        .replace("latitude = -31.95", "latitude = 95");
+    fs::write(&opts, &t).unwrap();
+    let out = run(&["both"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    let line = t.lines().position(|l| l.starts_with("latitude")).unwrap() + 1;
+    assert!(
+        err.contains(&format!("xeagle2rad.toml:{line}:12: daylight.latitude: 95 is out of range, allowed -90 to 90 degrees, south negative")),
+        "{err}"
+    );
+    assert!(!dir.path().join("testroom.rif").exists());
+}
+
+#[test]
+fn init_refuses_to_clobber_and_dry_run_prints_the_pipeline() {
+    let dir = testroom_project();
+    let again = Command::new(bin())
+        .args(["init"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert_eq!(again.status.code(), Some(2));
+    let dry = run(&["both", "--dry-run"], dir.path());
+    assert!(dry.status.success(), "{}", text(&dry.stderr));
+    let p = text(&dry.stdout);
+    assert!(p.contains("eagle2mog -o testroom.mog testroom.asc"), "{p}");
+    assert!(
+        p.contains("mogpunch testroom.mog | mogtri | mogshare | mog2rad -o testroom_geometry.rad"),
+        "{p}"
+    );
+    assert!(p.contains("genrad 3 4 11:00 -a -31.95 -o -115.85 -m -120 -h 0.06 -t 3.4 --emit --scene --output testroom_sky.rad"), "{p}");
+    assert!(
+        !dir.path().join("testroom_geometry.rad").exists(),
+        "a dry run wrote files"
+    );
+}
+
+#[test]
+fn the_sun_down_at_22_00_is_a_warning() {
+    let dir = testroom_project();
+    let opts = dir.path().join("xeagle2rad.toml");
+    let t = fs::read_to_string(&opts)
+        .unwrap()
+        .replace("hour = 11", "hour = 22");
+    fs::write(&opts, t).unwrap();
+    let out = run(&["convert"], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("warning: the sun is down at 22:00 on 4 March"),
+        "{}",
+        text(&out.stderr)
+    );
+}
+
+fn mean_lux(dir: &Path) -> f64 {
+    let t = fs::read_to_string(dir.join("testroom_illuminance.txt")).unwrap();
+    let v: Vec<f64> = t
+        .lines()
+        .filter_map(|l| l.split_whitespace().nth(3)?.parse().ok())
+        .filter(|e: &f64| *e > 0.0)
+        .collect();
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+#[test]
+fn bundled_and_real_radiance_agree_on_the_test_room() {
+    let Some(rad) = testkit::radiance() else {
+        eprintln!("SKIPPED: real Radiance not found (run scripts/test)");
+        return;
+    };
+    let dir = testroom_project();
+    // rad's low-quality thresholds (-lw .001, -dt .1 -dc .5) truncate
+    // rtrace's deep bounces and read about 6 % low on this room; the
+    // comparison is of the renderers, at settings where neither cuts.
+    let opts = dir.path().join("xeagle2rad.toml");
+    let t = fs::read_to_string(&opts).unwrap().replace(
+        "radiance_options = \"\"",
+        "radiance_options = \"-aa 0 -ad 2048 -lw 1e-6 -ss 1 -st .1 -dt 0 -dc 1 -ds .2\"",
+    );
+    fs::write(&opts, t).unwrap();
+    let a = run(&["both"], dir.path());
+    assert!(a.status.success(), "{}", text(&a.stderr));
+    let bundled = mean_lux(dir.path());
+    let path = format!(
+        "{}:{}",
+        rad.bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let b = Command::new(bin())
+        .args(["render", "--renderer", "radiance"])
+        .arg(dir.path())
+        .env("PATH", path)
+        .env("RAYPATH", format!(".:{}", rad.lib.display()))
+        .output()
+        .unwrap();
+    assert!(b.status.success(), "{}", text(&b.stderr));
+    let real = mean_lux(dir.path());
+    // Mean over the 16 lit sensors of a 1 m grid, -ab 2, -ad 2048 pure
+    // Monte Carlo in both: noise on the mean about 1 %; the renderers
+    // differed by 3.7 % at -ab 3 on the 0.5 m grid (61 sensors).
+    let rel = (bundled - real).abs() / real;
+    eprintln!("bundled {bundled:.1} lux, rtrace {real:.1} lux");
+    assert!(
+        rel < 0.04,
+        "bundled {bundled:.1} lux, rtrace {real:.1} lux ({:.1} %)",
+        100.0 * rel
+    );
+}
