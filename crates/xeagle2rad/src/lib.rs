@@ -23,11 +23,15 @@
 #![warn(missing_docs)]
 
 pub mod dryrun;
+pub mod form;
 pub mod options;
 pub mod radmap;
 pub mod report;
 pub mod rif;
 pub mod run;
+#[cfg(feature = "serve")]
+pub mod serve;
+pub mod skyview;
 pub mod stages;
 pub mod steps;
 
@@ -170,6 +174,35 @@ pub fn views(o: &Options, zone_box: ([f64; 3], [f64; 3])) -> Vec<View> {
         xvista: 60.0,
         yvista: 40.0,
     }]
+}
+
+/// The model's exact extent (metres), read and imported now: the Misc
+/// panel's "from the model" button when nothing was converted yet.
+pub fn model_bbox(
+    dir: &std::path::Path,
+    model: &str,
+) -> Result<([f64; 3], [f64; 3]), run::RunError> {
+    let path = dir.join(model);
+    let bytes = std::fs::read(&path).map_err(|error| run::RunError::Io {
+        path: path.clone(),
+        error,
+    })?;
+    let format = detect_format(&bytes, model).ok_or_else(|| {
+        run::RunError::Stage(stages::StageError {
+            stage: "import",
+            message: format!(
+                "{model}: not a model file: expected EAGLE ASCII, Wavefront OBJ, glTF or MOG"
+            ),
+        })
+    })?;
+    let (mog, _) = stages::import(&bytes, &path, format)?;
+    let info = mog::info::info(mog::read::Reader::new(&mog[..], model)).map_err(|e| {
+        run::RunError::Stage(stages::StageError {
+            stage: "import",
+            message: e.to_string(),
+        })
+    })?;
+    Ok((info.bbox.min.to_array(), info.bbox.max.to_array()))
 }
 
 /// `--dry-run`: the pipeline of small programs a run stands for.

@@ -35,7 +35,8 @@ const PROG: &str = "xeagle2rad";
   xeagle2rad both room/                           # convert and render: room/reception_report.md
   xeagle2rad both --explain room/                 # what ran and why; a second run skips all
   xeagle2rad convert --dry-run room/              # the same steps as small programs
-  xeagle2rad render --renderer radiance room/     # the report from real Radiance's rtrace"
+  xeagle2rad render --renderer radiance room/     # the report from real Radiance's rtrace
+  xeagle2rad serve room/                          # the web page: prints http://127.0.0.1:PORT/"
 )]
 struct Args {
     #[command(subcommand)]
@@ -65,6 +66,22 @@ enum Command {
     Render(RunArgs),
     /// Convert, then render.
     Both(RunArgs),
+    /// Serve the project's web page (xradconvert today) on 127.0.0.1.
+    Serve {
+        /// The project directory.
+        #[arg(default_value = ".")]
+        dir: PathBuf,
+        /// Listen on this address instead of 127.0.0.1 with a free port;
+        /// anything but loopback exposes the project to the network.
+        #[arg(long, value_name = "ADDR:PORT")]
+        listen: Option<std::net::SocketAddr>,
+        /// Open the page in the desktop's browser (xdg-open).
+        #[arg(long)]
+        open: bool,
+        /// Which renderer the page's runs use.
+        #[arg(long, value_enum, default_value_t = Renderer::Bundled)]
+        renderer: Renderer,
+    },
     /// Print the path of the last report.
     Show {
         /// The project directory.
@@ -113,11 +130,9 @@ impl Events for Stderr {
 }
 
 fn run_failure(e: RunError) -> Failure {
-    match e {
-        RunError::Io { .. } | RunError::Options(_) | RunError::Stage(_) => {
-            input_error(e.to_string())
-        }
-    }
+    // Every run failure is of the input (the options, the model, a file);
+    // usage errors are clap's.
+    input_error(e.to_string())
 }
 
 fn init(dir: &Path, model: Option<String>, force: bool) -> Result<(), Failure> {
@@ -140,9 +155,62 @@ fn init(dir: &Path, model: Option<String>, force: bool) -> Result<(), Failure> {
     Ok(())
 }
 
+fn renderer_kind(r: Renderer) -> RendererKind {
+    match r {
+        Renderer::Bundled => RendererKind::Bundled,
+        Renderer::Radiance => RendererKind::Radiance,
+    }
+}
+
+fn serve(
+    dir: &Path,
+    listen: Option<std::net::SocketAddr>,
+    open: bool,
+    renderer: Renderer,
+) -> Result<(), Failure> {
+    if !dir.join(OPTIONS_FILE).exists() && !dir.is_dir() {
+        return Err(input_error(format!(
+            "{}: no such project directory",
+            dir.display()
+        )));
+    }
+    let addr = listen.unwrap_or_else(|| std::net::SocketAddr::from(([127, 0, 0, 1], 0)));
+    if !addr.ip().is_loopback() {
+        eprintln!(
+            "{PROG}: warning: listening on {addr}, not loopback: anyone who can reach this machine and has the page's token can run jobs and read the project"
+        );
+    }
+    let rt = tokio::runtime::Builder::new_multi_thread()
+        .enable_all()
+        .build()
+        .map_err(|e| input_error(format!("cannot start the server: {e}")))?;
+    rt.block_on(async {
+        let server = xeagle2rad::serve::bind(dir, addr, renderer_kind(renderer))
+            .await
+            .map_err(|e| input_error(format!("{addr}: {e}")))?;
+        let url = format!("http://{}/", server.addr);
+        println!("{url}");
+        let _ = std::io::stdout().flush();
+        if open {
+            // An argument vector, no shell: the URL is ours anyway.
+            let _ = std::process::Command::new("xdg-open").arg(&url).spawn();
+        }
+        server
+            .serve()
+            .await
+            .map_err(|e| input_error(format!("server: {e}")))
+    })
+}
+
 fn body(args: Args) -> Result<(), Failure> {
     let (mode, ra) = match args.mode {
         Command::Init { dir, model, force } => return init(&dir, model, force),
+        Command::Serve {
+            dir,
+            listen,
+            open,
+            renderer,
+        } => return serve(&dir, listen, open, renderer),
         Command::Show { dir } => {
             let opath = dir.join(OPTIONS_FILE);
             let text = std::fs::read_to_string(&opath)
@@ -163,10 +231,7 @@ fn body(args: Args) -> Result<(), Failure> {
         Command::Render(r) => (Mode::Render, r),
         Command::Both(r) => (Mode::Both, r),
     };
-    let renderer = match ra.renderer {
-        Renderer::Bundled => RendererKind::Bundled,
-        Renderer::Radiance => RendererKind::Radiance,
-    };
+    let renderer = renderer_kind(ra.renderer);
     let settings = RunSettings {
         mode,
         renderer,

@@ -55,6 +55,12 @@ pub trait Events {
     fn stage(&mut self, name: &str, what: &str);
     /// A warning of a stage.
     fn warn(&mut self, message: &str);
+    /// Whether the run should stop before its next step (the web page's
+    /// Cancel). Steps are atomic, so a stop leaves the project as it was
+    /// before the step that was next.
+    fn cancelled(&self) -> bool {
+        false
+    }
 }
 
 /// Events to nowhere (library use, tests).
@@ -72,6 +78,8 @@ pub enum RunError {
     Options(OptionsError),
     /// A stage failed.
     Stage(StageError),
+    /// Stopped on request between two steps.
+    Cancelled,
     /// A file could not be read or written.
     Io {
         /// The file.
@@ -86,6 +94,7 @@ impl fmt::Display for RunError {
         match self {
             RunError::Options(e) => write!(f, "{}: {}", e.loc, e),
             RunError::Stage(e) => write!(f, "{e}"),
+            RunError::Cancelled => f.write_str("cancelled"),
             RunError::Io { path, error } => write!(f, "{}: {error}", path.display()),
         }
     }
@@ -327,6 +336,9 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
     })?;
     let zone_box = o.bbox.unwrap_or(info.bbox);
 
+    if ev.cancelled() {
+        return Err(RunError::Cancelled);
+    }
     // 2. materials: the codes' definitions.
     let materials_file = f("_materials.rad");
     if converting {
@@ -381,6 +393,9 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
         }
     }
 
+    if ev.cancelled() {
+        return Err(RunError::Cancelled);
+    }
     // 3. sky: genrad for the date and site.
     let when = if o.use_today {
         settings.now.unwrap_or_else(|| site_now(o.meridian))
@@ -450,6 +465,9 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
         }
     }
 
+    if ev.cancelled() {
+        return Err(RunError::Cancelled);
+    }
     // 4. the .rif for real rad.
     let rif_file = f(".rif");
     let files = rif::RifFiles {
@@ -484,6 +502,9 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
         }
     }
 
+    if ev.cancelled() {
+        return Err(RunError::Cancelled);
+    }
     let mut report_out = None;
     if settings.mode != Mode::Convert {
         // 5. the lighting report on the work plane.
