@@ -3,6 +3,8 @@
 //! time and Linke turbidity, and handing them to Radiance's sky generators.
 //!
 //! * [`model`]: the equations of chapter 3, one function each.
+//! * [`light`]: luminous efficacy (Perez et al. 1990 by default), so that the
+//!   skies carry daylight's lux rather than 179 lm per solar watt.
 //! * [`presets`]: Tables 3-1 and 3-2 as named turbidities.
 //! * [`sky`]: gensky's CIE skies and gendaylit's Perez sky, so that
 //!   `--emit` needs no Radiance install, with a hemisphere check.
@@ -14,6 +16,7 @@
 //! and [`command_line`], [`json`] and [`emit`] format the answer. The
 //! library never prints or exits: the binary does that.
 
+pub mod light;
 pub mod model;
 pub mod plot;
 pub mod presets;
@@ -21,6 +24,7 @@ pub mod sky;
 pub mod spa;
 pub mod table;
 
+use light::{Daylight, Efficacy};
 use model::{Irradiance, Site, SunPosition};
 use sky::{CieInput, CieSky, Closure, PerezInput, PerezUnits};
 
@@ -132,6 +136,9 @@ pub struct Request {
     /// so Perez's sky brightness uses January's sun-earth distance. Off by
     /// default (ours uses the true date); on for comparisons.
     pub gendaylit_day_zero: bool,
+    /// How irradiance becomes light for gensky (gendaylit applies Perez's
+    /// model itself): [`Efficacy::Perez`] unless asked otherwise.
+    pub efficacy: Efficacy,
 }
 
 /// The year SPA uses when `-y` is not given.
@@ -162,6 +169,7 @@ impl Request {
             solar_position: SolarPosition::Ies,
             exact_norm: false,
             gendaylit_day_zero: false,
+            efficacy: Efficacy::Perez,
         }
     }
 }
@@ -190,6 +198,8 @@ impl std::error::Error for Error {}
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation {
     pub irradiance: Irradiance,
+    /// The same as light: efficacies and illuminances (lx).
+    pub light: Daylight,
     /// Day of the year, when a date was given.
     pub day_of_year: Option<u32>,
     /// Warnings for stderr (the binary counts them).
@@ -320,6 +330,20 @@ pub fn evaluate(req: &Request) -> Result<Evaluation, Error> {
             )
         }
     };
+    req.efficacy.check().map_err(Error::Usage)?;
+    let ecc = day.map_or(1.0, |d| sky::eccentricity(f64::from(d)));
+    let light = light::daylight(&irr, ecc, req.efficacy);
+    // Perez's efficacies keep every sky below the bound (the sweep in
+    // tests/light.rs); a fixed one may not, and the thesis's numbers
+    // exceed it on purpose.
+    if matches!(req.efficacy, Efficacy::Fixed(_)) && light.exceeds_bound() {
+        return Err(Error::Usage(format!(
+            "with a luminous efficacy of {} lm/W the global horizontal illuminance is {:.0} lux, above the {:.0} lux of the sun outside the atmosphere: expected a lower efficacy",
+            model::shown(light.direct_efficacy),
+            light.global_horizontal(),
+            light.extraterrestrial_horizontal
+        )));
+    }
     if irr.sun.altitude <= 0.0 {
         warnings.push(format!(
             "sun at or below the horizon (altitude {:.3} degrees): no direct or diffuse light",
@@ -328,6 +352,7 @@ pub fn evaluate(req: &Request) -> Result<Evaluation, Error> {
     }
     Ok(Evaluation {
         irradiance: irr,
+        light,
         day_of_year: day,
         warnings,
     })
@@ -357,8 +382,8 @@ pub fn command_line(req: &Request, ev: &Evaluation) -> Result<String, Error> {
     match req.generator {
         Generator::Gensky => Ok(format!(
             "gensky -ang {alt} {az} -R {} -B {}{}{g}",
-            three(r.direct_horizontal),
-            three(r.diffuse_horizontal),
+            three(ev.light.direct_horizontal_visible),
+            three(ev.light.diffuse_horizontal_visible),
             req.sky.gensky_flag()
         )),
         Generator::Gendaylit(units) => {
@@ -379,7 +404,9 @@ pub fn command_line(req: &Request, ev: &Evaluation) -> Result<String, Error> {
     }
 }
 
-/// `--json`: every intermediate value, angles in degrees, irradiance in W/m².
+/// `--json`: every intermediate value, angles in degrees, irradiance in W/m²
+/// (solar), and under `light` the efficacies (lm/W), illuminances (lux) and
+/// gensky's inputs in Radiance visible W/m².
 pub fn json(req: &Request, ev: &Evaluation) -> Result<String, Error> {
     #[derive(serde::Serialize)]
     struct SkyJson {
@@ -387,6 +414,23 @@ pub fn json(req: &Request, ev: &Evaluation) -> Result<String, Error> {
         /// The generator's arguments, as the command line passes them.
         arguments: Option<Vec<String>>,
         command: Option<String>,
+    }
+    /// Light, lux and lm/W.
+    #[derive(serde::Serialize)]
+    struct LightJson {
+        efficacy_model: &'static str,
+        clearness: Option<f64>,
+        brightness: Option<f64>,
+        direct_efficacy: f64,
+        diffuse_efficacy: f64,
+        direct_normal_illuminance: f64,
+        direct_horizontal_illuminance: f64,
+        diffuse_horizontal_illuminance: f64,
+        global_horizontal_illuminance: f64,
+        extraterrestrial_horizontal_illuminance: f64,
+        /// gensky's -R and -B, Radiance visible W/m2.
+        direct_horizontal_visible: f64,
+        diffuse_horizontal_visible: f64,
     }
     #[derive(serde::Serialize)]
     struct Out {
@@ -404,6 +448,7 @@ pub fn json(req: &Request, ev: &Evaluation) -> Result<String, Error> {
         diffuse_horizontal: f64,
         turbidity: f64,
         solar_position: &'static str,
+        light: LightJson,
         sky: SkyJson,
     }
     let r = &ev.irradiance;
@@ -425,6 +470,23 @@ pub fn json(req: &Request, ev: &Evaluation) -> Result<String, Error> {
         solar_position: match req.solar_position {
             SolarPosition::Ies => "ies",
             SolarPosition::Spa => "spa",
+        },
+        light: {
+            let l = &ev.light;
+            LightJson {
+                efficacy_model: l.model.name(),
+                clearness: l.clearness_brightness.map(|c| c.0),
+                brightness: l.clearness_brightness.map(|c| c.1),
+                direct_efficacy: l.direct_efficacy,
+                diffuse_efficacy: l.diffuse_efficacy,
+                direct_normal_illuminance: l.direct_normal,
+                direct_horizontal_illuminance: l.direct_horizontal,
+                diffuse_horizontal_illuminance: l.diffuse_horizontal,
+                global_horizontal_illuminance: l.global_horizontal(),
+                extraterrestrial_horizontal_illuminance: l.extraterrestrial_horizontal,
+                direct_horizontal_visible: l.direct_horizontal_visible,
+                diffuse_horizontal_visible: l.diffuse_horizontal_visible,
+            }
         },
         sky: SkyJson {
             generator: match req.generator {
@@ -460,8 +522,8 @@ pub fn sky_for(req: &Request, ev: &Evaluation) -> Result<sky::Sky, Error> {
                 azimuth: r.sun.azimuth,
                 sky: cie,
                 sun,
-                direct_horizontal: r.direct_horizontal,
-                diffuse_horizontal: r.diffuse_horizontal,
+                direct_horizontal: ev.light.direct_horizontal_visible,
+                diffuse_horizontal: ev.light.diffuse_horizontal_visible,
                 ground_reflectance: g,
                 exact_norm: req.exact_norm,
             }))
@@ -498,22 +560,71 @@ pub fn emit(req: &Request, ev: &Evaluation, scene: bool) -> Result<(String, Clos
     let s = sky_for(req, ev)?;
     let closure = sky::check(&s);
     let r = &ev.irradiance;
+    let l = &ev.light;
     let mut out = String::new();
     if let Some(t) = r.solar_time {
-        out.push_str(&format!("# Local solar time: {:.2}\n", t));
+        out.push_str(&format!("# Local solar time: {:.2} h\n", t));
     }
     out.push_str(&format!(
-        "# Solar altitude and azimuth: {} {}\n",
+        "# Solar altitude and azimuth: {} {} degrees\n",
         sky::num(r.sun.altitude.to_degrees()),
         sky::num(r.sun.azimuth.to_degrees())
     ));
     out.push_str(&format!(
-        "# genrad irradiance: direct normal {} direct horizontal {} diffuse horizontal {} W/m2\n",
+        "# genrad irradiance: direct normal {} direct horizontal {} diffuse horizontal {} W/m2 (solar)\n",
         sky::num(r.direct_normal),
         sky::num(r.direct_horizontal),
         sky::num(r.diffuse_horizontal)
     ));
-    sky::write_sky(&s, Some(&closure), scene, &mut out);
+    let model = match (req.generator, l.model) {
+        (Generator::Gendaylit(_), _) => "Perez et al. 1990, applied by gendaylit".to_string(),
+        (_, Efficacy::Perez) => "Perez et al. 1990".to_string(),
+        (_, Efficacy::Fixed(_)) => "fixed".to_string(),
+        (_, Efficacy::Thesis) => {
+            "--thesis: solar W/m2 taken as Radiance's 179 lm/W, too bright".to_string()
+        }
+    };
+    let indices = match l.clearness_brightness {
+        Some((e, d)) => format!(", clearness {e:.4} brightness {d:.4}"),
+        None => String::new(),
+    };
+    out.push_str(&format!(
+        "# luminous efficacy ({model}{indices}): direct {} diffuse {} lm/W\n",
+        sky::num(l.direct_efficacy),
+        sky::num(l.diffuse_efficacy)
+    ));
+    out.push_str(&format!(
+        "# illuminance: direct horizontal {} diffuse horizontal {} global horizontal {} lux, bound (extraterrestrial horizontal) {} lux\n",
+        sky::num(l.direct_horizontal),
+        sky::num(l.diffuse_horizontal),
+        sky::num(l.global_horizontal()),
+        sky::num(l.extraterrestrial_horizontal)
+    ));
+    let unit = match req.generator {
+        Generator::Gensky if l.model == Efficacy::Thesis => {
+            "solar W/m2 read as Radiance visible W/m2 (--thesis)"
+        }
+        Generator::Gensky | Generator::Gendaylit(PerezUnits::Visible) => {
+            "Radiance visible W/m2 (lux / 179)"
+        }
+        Generator::Gendaylit(PerezUnits::Solar) => {
+            "solar W/m2 (-O 1: render with -I for W/m2; --lux of it is not illuminance)"
+        }
+        Generator::Gendaylit(PerezUnits::Luminance) => "lux (-O 2: the sky in cd/m2)",
+    };
+    if req.generator == Generator::Gensky {
+        out.push_str(&format!(
+            "# gensky -R {} -B {} in {unit}\n",
+            sky::num(l.direct_horizontal_visible),
+            sky::num(l.diffuse_horizontal_visible)
+        ));
+    }
+    if l.exceeds_bound() {
+        out.push_str(
+            "# warning: this sky is brighter than the sun outside the atmosphere (--thesis reproduces the thesis, not daylight)\n",
+        );
+    }
+    sky::write_sky(&s, Some(&closure), scene, &mut out, unit);
     Ok((out, closure))
 }
 
@@ -564,6 +675,7 @@ mod tests {
 
     fn thesis(t: f64, sky: SkyType, generator: Generator) -> String {
         let mut r = Request::perth(3, 4, 11.0);
+        r.efficacy = Efficacy::Thesis;
         r.turbidity = t;
         r.sky = sky;
         r.generator = generator;
@@ -592,6 +704,25 @@ mod tests {
             ),
             "gendaylit -ang 57.707 -135.591 -W 0.000 159.569 -O 0 -c"
         );
+    }
+
+    #[test]
+    fn gensky_gets_visible_watts_by_default() {
+        // The same case with Perez's efficacy: 103.4 lm/W for the beam and
+        // 134.2 for the sky, so 486.252 and 76.240 visible W/m2, 100.7 klx.
+        let r = Request {
+            turbidity: 2.75,
+            ..Request::perth(3, 4, 11.0)
+        };
+        let ev = evaluate(&r).unwrap();
+        assert_eq!(
+            command_line(&r, &ev).unwrap(),
+            "gensky -ang 57.707 -135.591 -R 486.252 -B 76.240"
+        );
+        let e = ev.light.global_horizontal();
+        assert!((e - 100_686.0).abs() < 1.0, "{e}");
+        let vis = ev.light.direct_horizontal_visible + ev.light.diffuse_horizontal_visible;
+        assert!((vis * sky::WHTEFFICACY - e).abs() < 1e-9 * e);
     }
 
     #[test]

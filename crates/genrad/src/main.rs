@@ -7,6 +7,7 @@ use std::process::ExitCode;
 
 use clap::{ArgAction, CommandFactory, Parser, ValueEnum};
 use cliutil::{input_error, usage_error, Failure, Output, Warnings};
+use genrad::light::Efficacy;
 use genrad::model::Site;
 use genrad::sky::PerezUnits;
 use genrad::table::{self, Averaging};
@@ -14,15 +15,18 @@ use genrad::{Error, Generator, Request, SkyType, SolarPosition, Timing};
 
 const EXAMPLES: &str = "EXAMPLES:
   The thesis's examples (section 4.3.2), 4 March 11:00 at Perth:
-    genrad 3 4 11 -a -31.95 -o -115.85 -m -120 -t 2.75
+    genrad 3 4 11 -a -31.95 -o -115.85 -m -120 -t 2.75 --thesis
       gensky -ang 57.707 -135.591 -R 841.474 -B 101.689
+  ... the same in Radiance's visible watts (Perez efficacy; 100.7 klx, as -O 0):
+    genrad 3 4 11 -a -31.95 -o -115.85 -m -120 -t 2.75
+      gensky -ang 57.707 -135.591 -R 486.252 -B 76.240
     genrad 3 4 11 -a -31.95 -o -115.85 -m -120 -t 2.75 -O 0
       gendaylit -ang 57.707 -135.591 -W 995.439 101.689 -O 0
     genrad 3 4 11 -c -a -31.95 -o -115.85 -m -120 -t -4.5 -O 0
       gendaylit -ang 57.707 -135.591 -W 0.000 159.569 -O 0 -c
   Run the generator it names:          genrad 6 21 +12 -t 3.1 | sh > sky.rad
   Write the sky itself, ready to render: genrad 3 4 10:30 -O 0 --emit --scene > sky.rad
-  Every intermediate value:            genrad 3 4 11 --json
+  Every intermediate value, lux too:   genrad 3 4 11 --json
   A cloud type from Table 3-2:         genrad 6 4 11 -c -t stratus:9-10
   Appendix A's monthly averages:       genrad --table -t 3.1 > perth.csv
   ... plotted against appendix B:
@@ -36,7 +40,17 @@ const EXAMPLES: &str = "EXAMPLES:
 /// Computes direct and diffuse horizontal irradiance for a site, date, time
 /// and Linke turbidity (thesis chapter 3) and prints the gensky command that
 /// uses them, or with -O the gendaylit command (chapter 4), with three
-/// decimals. The usage is gensky's: `genrad month day hour [options]`, the
+/// decimals.
+///
+/// Units: the model's irradiance is solar W/m2. gendaylit -W takes that and
+/// applies Perez's luminous efficacy itself. gensky -R -B take Radiance's
+/// visible watts (1 W = 179 lm), so genrad converts first: irradiance times
+/// the luminous efficacy (--efficacy, Perez et al. 1990 by default, about
+/// 100 lm/W for the sun and 130 for a clear sky) gives lux, and lux / 179
+/// the numbers gensky gets. --thesis hands gensky the solar W/m2 unconverted,
+/// as the thesis did: its sky is 1.7 times too bright, brighter than the sun
+/// outside the atmosphere. A fixed efficacy that would give more than that
+/// bound is an error. The usage is gensky's: `genrad month day hour [options]`, the
 /// hour decimal or H:MM with a leading + for solar time; or `genrad -ang alt
 /// az [options]`; or `genrad -defaults`. Angles in degrees with Radiance's
 /// signs: latitude north positive, longitude and meridian west positive,
@@ -127,6 +141,17 @@ struct Args {
     /// With --emit: normalise the sky exactly (to 0.1 %) instead of by gendaylit's 145 points or gensky's fit
     #[arg(long, requires = "emit")]
     exact_norm: bool,
+    /// Luminous efficacy that turns irradiance into gensky's visible watts: perez (Perez et al. 1990, as gendaylit) or a number in lm/W
+    #[arg(
+        long,
+        value_name = "perez|LM_PER_W",
+        default_value = "perez",
+        conflicts_with = "thesis"
+    )]
+    efficacy: String,
+    /// The thesis's numbers: solar W/m2 handed to gensky unconverted, as Radiance's 179 lm/W (about 1.7 times too bright)
+    #[arg(long)]
+    thesis: bool,
     /// With -O: reproduce real gendaylit's -ang defect (day of year 0, January's sun-earth distance) for comparisons
     #[arg(long)]
     gendaylit_day_zero: bool,
@@ -342,6 +367,21 @@ fn run(args: Args) -> Result<(), Failure> {
             "--solar-position spa needs a date and hour, not -ang",
         ));
     }
+    let efficacy = if args.thesis {
+        Efficacy::Thesis
+    } else if args.efficacy == "perez" {
+        Efficacy::Perez
+    } else {
+        match args.efficacy.parse::<f64>() {
+            Ok(k) => Efficacy::Fixed(k),
+            Err(_) => {
+                return Err(usage_error(format!(
+                    "luminous efficacy '{}' not understood, expected 'perez' or a number in lm/W",
+                    args.efficacy
+                )))
+            }
+        }
+    };
     let generator = match args.units {
         None => Generator::Gensky,
         Some(0) => Generator::Gendaylit(PerezUnits::Visible),
@@ -363,6 +403,7 @@ fn run(args: Args) -> Result<(), Failure> {
         },
         exact_norm: args.exact_norm,
         gendaylit_day_zero: args.gendaylit_day_zero,
+        efficacy,
     };
     let ev = genrad::evaluate(&req).map_err(lib_err)?;
     for w in &ev.warnings {

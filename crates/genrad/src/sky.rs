@@ -398,6 +398,25 @@ fn gendaylit_air_mass(zenith_deg: f64) -> f64 {
     1.0 / (z.to_radians().cos() + 0.15 * ((93.885 - z).ln() * -1.253).exp())
 }
 
+/// Perez's sky clearness ε and brightness Δ for a sun zenith angle
+/// (degrees), direct normal and diffuse horizontal irradiance (W/m², not
+/// negative) and the eccentricity correction, within gendaylit's range
+/// limits (Wienold 2009): ε in [1, 12.01), Δ in [0.01, 0.6].
+pub fn perez_indices(zenith_deg: f64, direct: f64, diffuse: f64, eccentricity: f64) -> (f64, f64) {
+    let m = gendaylit_air_mass(zenith_deg);
+    let mut delta = diffuse * m / (SOLAR_CONSTANT_E * eccentricity);
+    let z3 = 1.041 * zenith_deg.to_radians().powi(3);
+    let mut epsilon = ((diffuse + direct) / diffuse + z3) / (1.0 + z3);
+    if epsilon.is_nan() || epsilon < SKYCLEAR_INF {
+        epsilon = SKYCLEAR_INF;
+    }
+    if epsilon > SKYCLEAR_SUP {
+        epsilon = SKYCLEAR_SUP - 0.001;
+    }
+    delta = delta.clamp(SKYBRIG_INF, SKYBRIG_SUP);
+    (epsilon, delta)
+}
+
 /// gendaylit (Delaunay 1994, Perez 1993) under `-ang alt az -W dir dif`.
 ///
 /// Returns the sky, or a warning and the "error sky" (all zero) that real
@@ -441,18 +460,7 @@ pub fn perez_sky(input: &PerezInput) -> Sky {
     if direct > SOLAR_CONSTANT_E {
         return error_sky(notes, "direct irradiance exceeds solar constant");
     }
-    let m = gendaylit_air_mass(zenith_deg);
-    let mut delta = diffuse * m / (SOLAR_CONSTANT_E * input.eccentricity);
-    let z3 = 1.041 * zenith_deg.to_radians().powi(3);
-    let mut epsilon = ((diffuse + direct) / diffuse + z3) / (1.0 + z3);
-    // gendaylit's range limits (Wienold 2009).
-    if epsilon.is_nan() || epsilon < SKYCLEAR_INF {
-        epsilon = SKYCLEAR_INF;
-    }
-    if epsilon > SKYCLEAR_SUP {
-        epsilon = SKYCLEAR_SUP - 0.001;
-    }
-    delta = delta.clamp(SKYBRIG_INF, SKYBRIG_SUP);
+    let (epsilon, delta) = perez_indices(zenith_deg, direct, diffuse, input.eccentricity);
     notes.push(format!(
         "epsilon, delta, atmospheric precipitable water content : {epsilon:.4} {delta:.4} {:.4}",
         precipitable_water()
@@ -771,18 +779,19 @@ pub fn num(x: f64) -> String {
 
 /// Writes the sky as Radiance scene text (without the provenance line).
 /// With `scene`, adds the glow sources for sky and ground so it renders.
-pub fn write_sky(sky: &Sky, closure: Option<&Closure>, scene: bool, out: &mut String) {
+/// `unit` names the units of the sky's numbers in the comments.
+pub fn write_sky(sky: &Sky, closure: Option<&Closure>, scene: bool, out: &mut String, unit: &str) {
     use std::fmt::Write;
     for n in &sky.notes {
         let _ = writeln!(out, "# {n}");
     }
     if let Some(g) = sky.ground_ambient {
-        let _ = writeln!(out, "# Ground ambient level: {}", num(g));
+        let _ = writeln!(out, "# Ground ambient level: {} per sr in {unit}", num(g));
     }
     if let Some(c) = closure {
         let _ = writeln!(
             out,
-            "# hemisphere check: horizontal diffuse {:.6} integrated, {:.6} asked for ({:+.3}%)",
+            "# hemisphere check: horizontal diffuse {:.6} integrated, {:.6} asked for ({:+.3}%) in {unit}, the sky without its sun",
             c.integrated,
             c.target,
             100.0 * c.error()

@@ -24,7 +24,7 @@ fn run(args: &[&str]) -> (i32, String, String) {
 fn thesis_examples_character_for_character() {
     let cases = [
         (
-            "3 4 11 -a -31.95 -o -115.85 -m -120 -t 2.75",
+            "3 4 11 -a -31.95 -o -115.85 -m -120 -t 2.75 --thesis",
             "gensky -ang 57.707 -135.591 -R 841.474 -B 101.689\n",
         ),
         (

@@ -12,7 +12,7 @@ const TOL: Tol = Tol::new(6e-4, 1e-6);
 
 fn ours(s: &sky::Sky) -> String {
     let mut t = String::new();
-    sky::write_sky(s, None, false, &mut t);
+    sky::write_sky(s, None, false, &mut t, "W/m2");
     t
 }
 
