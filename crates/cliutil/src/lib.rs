@@ -6,6 +6,10 @@
 //!   usage errors already exit 2);
 //! * `-o FILE` written to a temporary in the same directory and renamed on
 //!   success, so a failed run never leaves half a file nor clobbers a good one;
+//!   the file gets the mode a shell redirection would give it (0666 less the
+//!   umask for a new file, the old file's mode for a replaced one);
+//! * usage errors start with `prog: ` like every other message, and every
+//!   program answers `--version` ([`parse_args`]);
 //! * a broken pipe (`tool big.mog | head`) ends the program quietly with 0;
 //! * the provenance line `# <command line>` that starts every MOG or Radiance
 //!   output, so a file says how it was made.
@@ -154,12 +158,18 @@ impl Output {
                     Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
                     _ => PathBuf::from("."),
                 };
-                let tmp = tempfile::Builder::new()
-                    .prefix(".tmp-")
-                    .tempfile_in(&dir)
-                    .map_err(|e| {
-                        Failure::Input(format!("{}: cannot create output: {e}", p.display()))
-                    })?;
+                let mut builder = tempfile::Builder::new();
+                builder.prefix(".tmp-");
+                // tempfile's own 0600 would survive the rename; 0666 here is
+                // what `>` asks of open(2), which then takes off the umask.
+                #[cfg(unix)]
+                {
+                    use std::os::unix::fs::PermissionsExt;
+                    builder.permissions(std::fs::Permissions::from_mode(0o666));
+                }
+                let tmp = builder.tempfile_in(&dir).map_err(|e| {
+                    Failure::Input(format!("{}: cannot create output: {e}", p.display()))
+                })?;
                 Ok(Output {
                     inner: OutputInner::File {
                         writer: BufWriter::with_capacity(1 << 16, tmp),
@@ -185,6 +195,10 @@ impl Output {
                     .into_inner()
                     .map_err(|e| Failure::from(e.into_error()))?;
                 tmp.as_file().sync_all().ok();
+                // `>` onto an existing file keeps that file's mode.
+                if let Ok(meta) = std::fs::metadata(&target) {
+                    let _ = tmp.as_file().set_permissions(meta.permissions());
+                }
                 tmp.persist(&target).map_err(|e| {
                     Failure::Input(format!(
                         "{}: cannot write output: {}",
@@ -318,29 +332,72 @@ impl Warnings {
 
 /// Parses the command line into `A`, as every program does.
 ///
-/// clap prints `--help`/`--version` and exits 0, and exits 2 on a usage
-/// error. One hidden extra: `PROG --generate-man` prints the program's man
-/// page (roff) and exits 0; `scripts/gen-man` uses it to keep `docs/man/`
-/// fresh, so the pages always match the clap definitions.
+/// `--help` and `--version` print to standard output and exit 0; a usage
+/// error prints `prog: <clap's message>` and exits 2. One hidden extra:
+/// `PROG --generate-man` prints the program's man page (roff) and exits 0;
+/// `scripts/gen-man` uses it to keep `docs/man/` fresh, so the pages always
+/// match the clap definitions.
 pub fn parse_args<A: clap::Parser>() -> A {
-    let mut args = std::env::args_os();
-    let _ = args.next();
-    if let (Some(a), None) = (args.next(), args.next()) {
-        if a == "--generate-man" {
-            let cmd = A::command();
-            match man_page(cmd) {
-                Ok(page) => {
-                    let _ = io::stdout().write_all(&page);
-                    std::process::exit(0);
-                }
-                Err(e) => {
-                    let _ = writeln!(io::stderr(), "cannot render man page: {e}");
-                    std::process::exit(1);
-                }
+    parse_args_from(std::env::args_os())
+}
+
+/// [`parse_args`] over given arguments (the program name first), for
+/// programs that rewrite their command line first (genrad's `+s`, rtrace's
+/// `-ab`).
+pub fn parse_args_from<A, I, T>(args: I) -> A
+where
+    A: clap::Parser,
+    I: IntoIterator<Item = T>,
+    T: Into<OsString> + Clone,
+{
+    let args: Vec<OsString> = args.into_iter().map(Into::into).collect();
+    let mut cmd = command_of::<A>();
+    if args.len() == 2 && args[1] == "--generate-man" {
+        match man_page(cmd) {
+            Ok(page) => {
+                let _ = io::stdout().write_all(&page);
+                std::process::exit(0);
+            }
+            Err(e) => {
+                let _ = writeln!(io::stderr(), "cannot render man page: {e}");
+                std::process::exit(1);
             }
         }
     }
-    A::parse()
+    let prog = cmd.get_name().to_string();
+    let parsed = cmd
+        .try_get_matches_from_mut(args)
+        .and_then(|m| A::from_arg_matches(&m));
+    match parsed {
+        Ok(a) => a,
+        Err(e) => exit_on(&prog, e.with_cmd(&cmd)),
+    }
+}
+
+/// The clap command of `A`, with the workspace's version when it names none.
+fn command_of<A: clap::CommandFactory>() -> clap::Command {
+    let cmd = A::command();
+    if cmd.get_version().is_some() {
+        cmd
+    } else {
+        cmd.version(env!("CARGO_PKG_VERSION"))
+    }
+}
+
+/// Ends the program for a clap error: help and version to stdout with 0,
+/// anything else as `prog: message` on stderr with [`EXIT_USAGE`].
+fn exit_on(prog: &str, e: clap::Error) -> ! {
+    if !e.use_stderr() {
+        e.exit();
+    }
+    let _ = io::stderr().write_all(usage_message(prog, &e.render().to_string()).as_bytes());
+    std::process::exit(i32::from(EXIT_USAGE));
+}
+
+/// clap's `error: ...` message as `prog: ...`.
+fn usage_message(prog: &str, rendered: &str) -> String {
+    let body = rendered.strip_prefix("error: ").unwrap_or(rendered);
+    format!("{prog}: {body}")
 }
 
 /// Renders a man page (roff) for a clap command; used by the man-page
@@ -351,6 +408,11 @@ pub fn parse_args<A: clap::Parser>() -> A {
 /// SEE ALSO are the same for every program and added here, so no program
 /// can forget them.
 pub fn man_page(cmd: clap::Command) -> Result<Vec<u8>, io::Error> {
+    let cmd = if cmd.get_version().is_some() {
+        cmd
+    } else {
+        cmd.version(env!("CARGO_PKG_VERSION"))
+    };
     let name = cmd.get_name().to_string();
     let mut out = Vec::new();
     clap_mangen::Man::new(cmd).render(&mut out)?;
@@ -442,6 +504,63 @@ mod tests {
         o.write_all(b"new\n").unwrap();
         o.finish().unwrap();
         assert_eq!(std::fs::read_to_string(&target).unwrap(), "new\n");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn output_files_get_the_mode_a_redirection_gives() {
+        use std::os::unix::fs::PermissionsExt;
+        let dir = tempfile::tempdir().unwrap();
+        // std creates files as `>` does (0666 less the umask): the reference.
+        let reference = dir.path().join("redirected");
+        File::create(&reference).unwrap();
+        let want = std::fs::metadata(&reference).unwrap().permissions().mode() & 0o777;
+        let target = dir.path().join("out.mog");
+        let mut o = Output::create(Some(&target)).unwrap();
+        o.write_all(b"x\n").unwrap();
+        o.finish().unwrap();
+        let got = std::fs::metadata(&target).unwrap().permissions().mode() & 0o777;
+        assert_eq!(got, want, "mode {got:o}, a redirection gives {want:o}");
+        assert_ne!(got, 0o600, "the temporary's 0600 survived the rename");
+        // Replacing a file keeps its mode, as `>` onto it does.
+        std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o640)).unwrap();
+        let mut o = Output::create(Some(&target)).unwrap();
+        o.write_all(b"y\n").unwrap();
+        o.finish().unwrap();
+        let kept = std::fs::metadata(&target).unwrap().permissions().mode() & 0o777;
+        assert_eq!(kept, 0o640);
+    }
+
+    #[derive(clap::Parser, Debug)]
+    #[command(name = "tool")]
+    struct Demo {
+        #[arg(long)]
+        n: u32,
+    }
+
+    #[test]
+    fn usage_errors_start_with_the_program_name() {
+        use clap::CommandFactory;
+        let mut cmd = command_of::<Demo>();
+        assert_eq!(cmd.get_version(), Some(env!("CARGO_PKG_VERSION")));
+        let e = cmd
+            .try_get_matches_from_mut(["tool", "--n", "x"])
+            .unwrap_err();
+        assert!(e.use_stderr());
+        let m = usage_message("tool", &e.render().to_string());
+        assert!(
+            m.starts_with("tool: invalid value 'x' for '--n <N>'"),
+            "{m}"
+        );
+        let v = command_of::<Demo>()
+            .try_get_matches_from(["tool", "--version"])
+            .unwrap_err();
+        assert!(!v.use_stderr(), "--version goes to stdout with 0");
+        assert_eq!(
+            v.render().to_string(),
+            format!("tool {}\n", env!("CARGO_PKG_VERSION"))
+        );
+        let _ = Demo::command();
     }
 
     #[test]

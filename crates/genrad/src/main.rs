@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use clap::{ArgAction, CommandFactory, Parser, ValueEnum};
+use clap::{ArgAction, Parser, ValueEnum};
 use cliutil::{input_error, usage_error, Failure, Output, Warnings};
 use genrad::light::Efficacy;
 use genrad::model::Site;
@@ -82,7 +82,7 @@ const EXAMPLES: &str = "EXAMPLES:
 /// --measured file, or a warning under --strict); 2 bad usage, which includes
 /// any argument value out of range (month 13, latitude 100, turbidity 20).
 #[derive(Parser, Debug)]
-#[command(name = "genrad", disable_help_flag = true, allow_negative_numbers = true, after_help = EXAMPLES)]
+#[command(name = "genrad", version, disable_help_flag = true, allow_negative_numbers = true, after_help = EXAMPLES)]
 struct Args {
     /// Month, 1 to 12
     month: Option<u32>,
@@ -240,20 +240,8 @@ fn lib_err(e: Error) -> Failure {
 fn main() -> ExitCode {
     let mut raw = std::env::args_os();
     let _ = raw.next();
-    let rest: Vec<OsString> = raw.collect();
-    if rest.len() == 1 && rest[0] == "--generate-man" {
-        return match cliutil::man_page(Args::command()) {
-            Ok(page) => {
-                let _ = std::io::stdout().write_all(&page);
-                ExitCode::SUCCESS
-            }
-            Err(e) => {
-                eprintln!("genrad: cannot render man page: {e}");
-                ExitCode::from(1)
-            }
-        };
-    }
-    let args = Args::parse_from(std::iter::once(OsString::from("genrad")).chain(rewrite(rest)));
+    let args: Args =
+        cliutil::parse_args_from(std::iter::once(OsString::from("genrad")).chain(rewrite(raw)));
     cliutil::run("genrad", || run(args))
 }
 
@@ -430,6 +418,7 @@ fn run(args: Args) -> Result<(), Failure> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use clap::CommandFactory;
 
     #[test]
     fn verify_cli() {

@@ -6,7 +6,10 @@
 //!   relative/absolute tolerance, as Radiance's `radcompare` does; never string
 //!   equality of floats printed by another program.
 //! * [`radiance`]: the real Radiance binaries (pyradiance in the project's
-//!   `.venv`), failing rather than skipping under `CI=true`.
+//!   `.venv`). Missing, they fail the test ("run scripts/test"): a skip
+//!   printed by a test is swallowed by cargo's harness, so a plain `cargo
+//!   test` would pass without comparing anything. `RADIANCE_SKIP=1` is the
+//!   explicit opt-out (ignored under `CI=true`, which always fails).
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -285,19 +288,43 @@ pub fn run_with_stdin(cmd: &mut Command, stdin: Option<&[u8]>) -> Output {
 }
 
 /// Finds real Radiance: `$RADIANCE_BIN` (and `$RADIANCE_LIB`), else the
-/// project's `.venv` pyradiance. `None` when absent; under `CI=true` absence
-/// is a failure (panic), because CI must compare against the reference.
+/// project's `.venv` pyradiance.
+///
+/// Absent, it panics, so the test fails and says how to get it: under
+/// `CI=true` always, elsewhere unless `RADIANCE_SKIP=1` asks to skip the
+/// comparisons, which then return `None`.
 pub fn radiance() -> Option<Radiance> {
     let found = locate_radiance();
-    if found.is_none() && in_ci() {
-        panic!("real Radiance (pyradiance 1.3.1) not found under CI=true: run scripts/test, which installs it");
+    if found.is_some() {
+        return found;
     }
-    if found.is_none() {
-        eprintln!(
-            "note: real Radiance not found; skipping the comparison (scripts/test installs it)"
-        );
+    match skip_policy(in_ci(), skip_requested()) {
+        Skip::Fail(why) => panic!("{why}"),
+        Skip::Skip => {
+            eprintln!("note: real Radiance not found; skipping the comparison (RADIANCE_SKIP=1)");
+            None
+        }
     }
-    found
+}
+
+/// True when `RADIANCE_SKIP=1` asks to skip the comparisons with real Radiance.
+pub fn skip_requested() -> bool {
+    std::env::var("RADIANCE_SKIP").is_ok_and(|v| v == "1")
+}
+
+enum Skip {
+    Fail(String),
+    Skip,
+}
+
+fn skip_policy(ci: bool, requested: bool) -> Skip {
+    if ci {
+        Skip::Fail("real Radiance (pyradiance 1.3.1) not found under CI=true: run scripts/test, which installs it".to_string())
+    } else if requested {
+        Skip::Skip
+    } else {
+        Skip::Fail("real Radiance (pyradiance 1.3.1) not found: run scripts/test, which installs it into .venv/ (or set RADIANCE_SKIP=1 to skip the comparisons with it)".to_string())
+    }
 }
 
 fn locate_radiance() -> Option<Radiance> {
@@ -335,6 +362,19 @@ mod tests {
         assert!(numeric_diff("a 1", "b 1", t, true).is_some());
         assert!(numeric_diff("# x 1\na 1", "# y 2\na 1", t, true).is_none());
         assert!(numeric_diff("a 1 2", "a 1", t, true).is_some());
+    }
+
+    #[test]
+    fn a_missing_reference_fails_unless_skipping_is_asked_for() {
+        assert!(matches!(skip_policy(false, true), Skip::Skip));
+        match skip_policy(false, false) {
+            Skip::Fail(m) => {
+                assert!(m.contains("run scripts/test") && m.contains("RADIANCE_SKIP=1"))
+            }
+            Skip::Skip => panic!("a plain run skipped silently"),
+        }
+        // CI fails even when asked to skip.
+        assert!(matches!(skip_policy(true, true), Skip::Fail(_)));
     }
 
     #[test]
