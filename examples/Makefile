@@ -14,7 +14,9 @@
 #   scene.rad          materials + geometry (what rtrace/oconv would read)
 #   sensors.pts        an upward sensor grid at work-plane height
 #   illuminance.txt    radtrace --lux: x y z lux per sensor
-#   summary.txt        min / mean / max illuminance, uniformity
+#   summary.txt        min / mean / max illuminance (lux), uniformity, and the
+#                      sky's global horizontal illuminance and physical bound;
+#                      a sensor above the bound fails the job
 
 BIN       ?= ../target/release
 OUT       ?= ../out
@@ -28,6 +30,9 @@ WORKPLANE ?= 0.85
 
 # The skies of the thesis: section 5.2.1 / 7.2.1 (4 March 11:00, clear,
 # turbidity 2.75, Perez) and 7.4 (4 June 11:00, overcast, turbidity -4.5).
+# genrad hands gensky Radiance's visible watts through Perez's luminous
+# efficacy (add --thesis for the thesis's unconverted, 1.7x too bright
+# numbers: the plausibility check below then fails, as it should).
 PERTH          = -a -31.95 -o -115.85 -m -120
 SKY_tree      ?= 3 4 11 $(PERTH) -t 2.75
 SKY_testroom  ?= 3 4 11 $(PERTH) -t 2.75 -O 0
@@ -85,13 +90,26 @@ $(OUT)/%/illuminance.txt: $(OUT)/%/scene.rad $(OUT)/%/sky.rad $(OUT)/%/sensors.p
 
 # Sensors that see no light at all stand inside furniture or walls (a grid
 # over the bounding box cannot know the plan): counted apart, so min and
-# uniformity speak of the work plane.
-$(OUT)/%/summary.txt: $(OUT)/%/illuminance.txt
-	awk -v m=$* '{ e = $$4; if (e <= 0) { dark++; next } s += e; n++; \
+# uniformity speak of the work plane. The main job checks itself: genrad
+# writes into sky.rad the global horizontal illuminance of its sky and its
+# physical bound, the sun's illuminance outside the atmosphere on a
+# horizontal surface; an upward sensor reading more than the bound means
+# the light is in the wrong units, and the summary is an error, not a line.
+$(OUT)/%/summary.txt: $(OUT)/%/illuminance.txt $(OUT)/%/sky.rad
+	@sed -n 's/^# illuminance: .* global horizontal \([^ ]*\) lux, bound (extraterrestrial horizontal) \([^ ]*\) lux$$/\1 \2/p' \
+	  $(OUT)/$*/sky.rad > $@.sky
+	@awk -v m=$* -v skyfile=$@.sky 'BEGIN { if ((getline line < skyfile) <= 0) { \
+	      printf "%s: %s names no illuminance bound (genrad --emit writes one)\n", m, skyfile > "/dev/stderr"; exit 2 } \
+	      split(line, b, " "); global = b[1]; bound = b[2] } \
+	  { e = $$4; if (e <= 0) { dark++; next } s += e; n++; \
 	    if (n == 1 || e < lo) lo = e; if (n == 1 || e > hi) hi = e } \
-	  END { if (n == 0) { printf "%s: no sensor sees light\n", m; exit 1 } \
-	        printf "%s: %d sensors lit (%d inside geometry), illuminance min %.1f mean %.1f max %.1f lux, uniformity %.2f\n", \
-	        m, n, dark, lo, s/n, hi, lo/(s/n) }' $< | tee $@
+	  END { if (n == 0) { printf "%s: no sensor sees light\n", m > "/dev/stderr"; exit 1 } \
+	        if (hi > bound) { printf "%s: implausible: max %.1f lux exceeds %.1f lux, the sun outside the atmosphere on a horizontal surface for this sky (sky.rad): are the sky'"'"'s units right?\n", m, hi, bound > "/dev/stderr"; exit 1 } \
+	        printf "%s: %d sensors lit (%d inside geometry), illuminance min %.1f mean %.1f max %.1f lux, uniformity %.2f; sky %.1f lux global horizontal, bound %.1f lux\n", \
+	        m, n, dark, lo, s/n, hi, lo/(s/n), global, bound }' $< > $@.tmp || { rm -f $@.sky $@.tmp; exit 1; }
+	@rm -f $@.sky
+	@mv $@.tmp $@
+	@cat $@
 
 clean:
 	rm -rf $(OUT)
