@@ -212,3 +212,59 @@ fn badly_non_planar_obj_faces_go_through_obj2mog_and_mogtri() {
     let (code, _, err) = shell("mogcheck t.mog", dir.path());
     assert_eq!(code, 0, "mogcheck on mogtri's output: {err}");
 }
+
+#[test]
+fn the_readme_pipeline_runs_in_a_scratch_directory_and_converts_the_whole_tree() {
+    for p in [
+        "eagle2mog",
+        "mogsplit",
+        "mogpunch",
+        "mogtri",
+        "mogshare",
+        "mog2rad",
+        "genrad",
+        "radtrace",
+    ] {
+        program(p);
+    }
+    let root = workspace_root();
+    let readme = std::fs::read_to_string(root.join("README.md")).unwrap();
+    let block = readme
+        .split("## A pipeline")
+        .nth(1)
+        .and_then(|s| s.split("```sh\n").nth(1))
+        .and_then(|s| s.split("```").next())
+        .expect("README has a pipeline block");
+    assert!(block.contains("/tmp/tree"), "{block}");
+    let scratch = tempfile::tempdir().unwrap();
+    let script = block.replace("/tmp/tree", &scratch.path().display().to_string());
+    let before: Vec<_> = std::fs::read_dir(&root)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    let (code, out, err) = shell(&script, &root);
+    assert_eq!(code, 0, "README pipeline failed:\n{err}");
+    let after: Vec<_> = std::fs::read_dir(&root)
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(
+        before.len(),
+        after.len(),
+        "the pipeline left files in the repository root"
+    );
+    for part in ["ground.rad", "trunk.rad", "canopy.rad", "sky.rad"] {
+        let f = scratch.path().join(part);
+        assert!(f.metadata().is_ok_and(|m| m.len() > 0), "{part} missing");
+    }
+    // mogsplit names its files first; radtrace's two numbers end the output.
+    let lux: Vec<f64> = out.lines().filter_map(|l| l.trim().parse().ok()).collect();
+    // The README's figures: about 101 000 lux in the open (genrad's global
+    // horizontal 100 686 lux plus the white tree's reflection) and 12 000
+    // in the canopy's shadow.
+    assert_eq!(lux.len(), 2, "{out}");
+    assert!((lux[0] / 101_000.0 - 1.0).abs() < 0.03, "open: {}", lux[0]);
+    assert!((lux[1] / 12_000.0 - 1.0).abs() < 0.15, "shadow: {}", lux[1]);
+}
