@@ -14,7 +14,35 @@
 //!
 //! A [`Request`] is what the command line says; [`evaluate`] runs the model
 //! and [`command_line`], [`json`] and [`emit`] format the answer. The
-//! library never prints or exits: the binary does that.
+//! library never prints or exits: the binary does that (behind the default
+//! `cli` feature; `--no-default-features` builds the library alone).
+//!
+//! The thesis's example, 4 March 11:00 at Perth with turbidity 2.75, as a
+//! CAD exporter would call it: the irradiance, its light through Perez's
+//! luminous efficacy, the gensky command in Radiance's visible watts, and
+//! the sky itself.
+//!
+//! ```
+//! use genrad::{command_line, emit, evaluate, Request};
+//!
+//! let mut req = Request::perth(3, 4, 11.0);
+//! req.turbidity = 2.75;
+//! let ev = evaluate(&req)?;
+//! assert_eq!(format!("{:.3}", ev.irradiance.direct_horizontal), "841.474"); // W/m2, solar
+//! let lux = ev.light.global_horizontal();
+//! assert!((lux - 100_686.0).abs() < 1.0); // below the 114.6 klx outside the atmosphere
+//! assert!(lux < ev.light.extraterrestrial_horizontal);
+//! assert_eq!(
+//!     command_line(&req, &ev)?,
+//!     "gensky -ang 57.707 -135.591 -R 486.252 -B 76.240"
+//! );
+//! let (sky, check) = emit(&req, &ev, true)?;
+//! assert!(sky.contains("skyfunc glow skyglow"));
+//! assert!(check.error().abs() < 0.01);
+//! # Ok::<(), genrad::Error>(())
+//! ```
+
+#![warn(missing_docs)]
 
 pub mod light;
 pub mod model;
@@ -91,16 +119,23 @@ pub enum Generator {
 pub enum Timing {
     /// A date and a clock hour (decimal), or solar time with `solar`.
     Date {
+        /// Month, 1 to 12.
         month: u32,
+        /// Day of the month.
         day: u32,
+        /// Hour, decimal (10.5 is 10:30).
         hour: f64,
+        /// True when the hour is solar time (gensky's `+hour`), else standard time at the meridian.
         solar: bool,
     },
     /// gensky's `-ang alt az` (degrees); an optional (month, day) dates the
     /// extraterrestrial irradiance, else the mean distance is used.
     Angles {
+        /// Solar altitude, degrees.
         altitude: f64,
+        /// Solar azimuth, degrees west of south.
         azimuth: f64,
+        /// Month and day for the extraterrestrial irradiance.
         date: Option<(u32, u32)>,
     },
 }
@@ -117,17 +152,23 @@ pub enum SolarPosition {
 /// Everything one run of genrad is asked.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Request {
+    /// Latitude, longitude, meridian and height.
     pub site: Site,
     /// `-y year`: leap years, and the year of SPA (default [`DEFAULT_SPA_YEAR`]).
     pub year: Option<i32>,
+    /// The date and hour, or the sun's position.
     pub timing: Timing,
     /// Daylight saving correction t_d of Eq. 9, hours.
     pub daylight_saving: f64,
+    /// Linke turbidity (Kittler's limits, see [`model::check_turbidity`]).
     pub turbidity: f64,
+    /// gensky's sky type.
     pub sky: SkyType,
     /// `-g`, passed on (and used by `--emit`); gensky's 0.2 when absent.
     pub ground_reflectance: Option<f64>,
+    /// gensky or gendaylit, and gendaylit's units.
     pub generator: Generator,
+    /// The IES equations or SPA.
     pub solar_position: SolarPosition,
     /// Normalise the sky exactly (`--exact-norm`) instead of by the
     /// generator's approximation.
@@ -174,29 +215,42 @@ impl Request {
     }
 }
 
-/// What can go wrong. Every value genrad's model checks comes from the
-/// command line, so a value out of range is a usage error (exit 2, as clap
-/// gives for a malformed one); `Input` (exit 1) is kept for what is read from
-/// elsewhere.
+/// What can go wrong. Every value genrad's model checks is a parameter of
+/// the [`Request`], given on the command line, so a value out of range is a
+/// usage error (exit 2, as clap gives for a malformed one). What is read
+/// from a file carries its location as data.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Error {
-    Input(String),
+    /// A parameter out of range or in conflict with another: what it is,
+    /// what was given and what was expected.
     Usage(String),
+    /// A malformed measured CSV, with its file, line and column.
+    Csv(table::CsvError),
+    /// The answer could not be encoded (JSON), which no input causes.
+    Encode(String),
 }
 
 impl std::fmt::Display for Error {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         match self {
-            Error::Input(m) | Error::Usage(m) => f.write_str(m),
+            Error::Usage(m) | Error::Encode(m) => f.write_str(m),
+            Error::Csv(e) => e.fmt(f),
         }
     }
 }
 
 impl std::error::Error for Error {}
 
+impl From<table::CsvError> for Error {
+    fn from(e: table::CsvError) -> Self {
+        Error::Csv(e)
+    }
+}
+
 /// The model's answer with what it warns about.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Evaluation {
+    /// Irradiance and every intermediate value of chapter 3, W/m² (solar).
     pub irradiance: Irradiance,
     /// The same as light: efficacies and illuminances (lx).
     pub light: Daylight,
@@ -499,7 +553,7 @@ pub fn json(req: &Request, ev: &Evaluation) -> Result<String, Error> {
             command,
         },
     };
-    serde_json::to_string_pretty(&out).map_err(|e| Error::Input(e.to_string()))
+    serde_json::to_string_pretty(&out).map_err(|e| Error::Encode(e.to_string()))
 }
 
 /// The sky genrad's answer describes, as our own port of the generator

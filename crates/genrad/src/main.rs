@@ -232,8 +232,8 @@ fn rewrite(args: impl IntoIterator<Item = OsString>) -> Vec<OsString> {
 
 fn lib_err(e: Error) -> Failure {
     match e {
-        Error::Input(m) => input_error(m),
         Error::Usage(m) => usage_error(m),
+        e @ (Error::Csv(_) | Error::Encode(_)) => input_error(e.to_string()),
     }
 }
 
@@ -289,7 +289,10 @@ fn run(args: Args) -> Result<(), Failure> {
             Some(p) => {
                 let text = std::fs::read_to_string(p)
                     .map_err(|e| input_error(format!("{}: cannot read: {e}", p.display())))?;
-                Some(table::read_csv(&text, &p.display().to_string()).map_err(input_error)?)
+                Some(
+                    table::read_csv(&text, &p.display().to_string())
+                        .map_err(|e| lib_err(e.into()))?,
+                )
             }
             None => None,
         };

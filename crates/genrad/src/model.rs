@@ -315,9 +315,13 @@ pub fn irradiance_at(
 /// west positive, as Radiance), height above sea level in km.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Site {
+    /// Latitude, degrees north.
     pub latitude: f64,
+    /// Longitude, degrees west.
     pub longitude: f64,
+    /// Standard meridian, degrees west.
     pub meridian: f64,
+    /// Height above sea level, km.
     pub height: f64,
 }
 

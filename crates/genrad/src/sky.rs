@@ -37,9 +37,13 @@ pub fn sun_direction(altitude: f64, azimuth: f64) -> [f64; 3] {
 /// gensky's sky types.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CieSky {
+    /// CIE clear sky.
     Clear = 1,
+    /// CIE overcast sky.
     Overcast = 2,
+    /// Uniform sky.
     Uniform = 3,
+    /// CIE intermediate sky.
     Intermediate = 4,
 }
 
@@ -48,7 +52,9 @@ pub enum CieSky {
 pub struct CieInput {
     /// Solar altitude and azimuth in radians.
     pub altitude: f64,
+    /// Solar azimuth in radians, west of south.
     pub azimuth: f64,
+    /// The CIE sky type.
     pub sky: CieSky,
     /// gensky's `+s`/`+i` (true) or `-s`/`-i`.
     pub sun: bool,
@@ -91,18 +97,27 @@ pub enum SkyFunction {
     /// `skybr skybright.cal`: type, zenith, ground, then for clear and
     /// intermediate skies F2 and the sun direction.
     Cie {
+        /// The CIE sky type.
         sky: CieSky,
+        /// Zenith radiance, in the sky's units per sr.
         zenith: f64,
+        /// Ground radiance, the same units.
         ground: f64,
+        /// F2: the sky function's zenith value for this sun.
         f2: f64,
+        /// Sun direction (unit vector, x east, y north, z up).
         sun: [f64; 3],
     },
     /// `skybright perezlum.cal`: normalisation, ground, the five Perez
     /// coefficients a..e, the sun direction.
     Perez {
+        /// Normalisation: the radiance of relative luminance 1, in the sky's units per sr.
         norm: f64,
+        /// Ground radiance, the same units.
         ground: f64,
+        /// Perez's coefficients a to e.
         coeffs: [f64; 5],
+        /// Sun direction (unit vector, x east, y north, z up).
         sun: [f64; 3],
     },
 }
@@ -221,6 +236,7 @@ pub enum PerezUnits {
 pub struct PerezInput {
     /// Solar altitude and azimuth in radians.
     pub altitude: f64,
+    /// Solar azimuth in radians, west of south.
     pub azimuth: f64,
     /// Direct normal irradiance, W/m² (`-W`, first value).
     pub direct_normal: f64,
@@ -230,11 +246,13 @@ pub struct PerezInput {
     /// [`eccentricity`] of the day of the year (real gendaylit under `-ang`
     /// uses day 0).
     pub eccentricity: f64,
+    /// The sky's output units (`-O`).
     pub units: PerezUnits,
     /// Write a sun (gendaylit's default; `-s` or `-c` turn it off).
     pub sun: bool,
     /// gendaylit's `-c`: no sun, and no lowering of the sun to 87 degrees.
     pub cloudy: bool,
+    /// Ground reflectance (`-g`).
     pub ground_reflectance: f64,
     /// Normalise exactly instead of by gendaylit's 145-point sum.
     pub exact_norm: bool,
@@ -738,7 +756,9 @@ pub fn horizontal_irradiance_naive(f: &SkyFunction, (nt, np): Resolution) -> f64
 /// horizontal diffuse value, the one asked for, and their ratio.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Closure {
+    /// The sky's horizontal irradiance without its sun, integrated over the hemisphere, in the sky's units.
     pub integrated: f64,
+    /// The horizontal diffuse value asked for, in the same units.
     pub target: f64,
 }
 

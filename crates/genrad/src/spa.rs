@@ -26,13 +26,15 @@ pub const ATMOS_REFRACT: f64 = 0.5667;
 /// Where and when, for [`position`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Observer {
-    /// Latitude (north positive) and longitude (**east** positive, as SPA), degrees.
+    /// Latitude, degrees north.
     pub latitude: f64,
+    /// Longitude, degrees **east**.
     pub longitude: f64,
     /// Height above sea level, m.
     pub elevation: f64,
-    /// Annual mean pressure (mbar) and temperature (°C) for refraction.
+    /// Annual mean pressure, mbar, for refraction.
     pub pressure: f64,
+    /// Annual mean temperature, °C, for refraction.
     pub temperature: f64,
     /// TT - UT, seconds.
     pub delta_t: f64,

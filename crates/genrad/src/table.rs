@@ -29,9 +29,13 @@ pub enum Averaging {
 /// (W/m²); `None` is an empty cell.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Row {
+    /// Month, 1 to 12.
     pub month: u32,
+    /// Clock hour, 0 to 23.
     pub hour: u32,
+    /// Direct horizontal irradiance, W/m².
     pub direct: Option<f64>,
+    /// Diffuse horizontal irradiance, W/m².
     pub diffuse: Option<f64>,
 }
 
@@ -103,9 +107,51 @@ pub fn write_csv(rows: &[Row], out: &mut String) {
     }
 }
 
+/// A place in a file: its name and the 1-based line and column.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Loc {
+    /// The file's name as the caller gave it.
+    pub file: String,
+    /// Line, from 1.
+    pub line: usize,
+    /// Column (byte), from 1.
+    pub col: usize,
+}
+
+impl std::fmt::Display for Loc {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}:{}", self.file, self.line, self.col)
+    }
+}
+
+/// What is wrong with a measured CSV, and where.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct CsvError {
+    /// Where the offending cell or line starts.
+    pub loc: Loc,
+    /// What was found and what was expected.
+    pub message: String,
+}
+
+impl std::fmt::Display for CsvError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}: {}", self.loc, self.message)
+    }
+}
+
+impl std::error::Error for CsvError {}
+
 /// Reads a table CSV. Lines starting with `#` and blank lines are
-/// comments. Errors are `name:line:col: message`.
-pub fn read_csv(text: &str, name: &str) -> Result<Vec<Row>, String> {
+/// comments. Errors carry the file, line and column.
+pub fn read_csv(text: &str, name: &str) -> Result<Vec<Row>, CsvError> {
+    let at = |line: usize, col: usize, message: String| CsvError {
+        loc: Loc {
+            file: name.to_string(),
+            line,
+            col,
+        },
+        message,
+    };
     let mut rows: Vec<Row> = Vec::new();
     let mut header_seen = false;
     for (i, line) in text.lines().enumerate() {
@@ -116,9 +162,10 @@ pub fn read_csv(text: &str, name: &str) -> Result<Vec<Row>, String> {
         }
         if !header_seen {
             if t.trim() != HEADER {
-                return Err(format!(
-                    "{name}:{ln}:1: expected header '{HEADER}', found '{}'",
-                    t.trim()
+                return Err(at(
+                    ln,
+                    1,
+                    format!("expected header '{HEADER}', found '{}'", t.trim()),
                 ));
             }
             header_seen = true;
@@ -126,30 +173,36 @@ pub fn read_csv(text: &str, name: &str) -> Result<Vec<Row>, String> {
         }
         let cells: Vec<&str> = t.split(',').collect();
         if cells.len() != 4 {
-            return Err(format!(
-                "{name}:{ln}:1: expected 4 comma-separated cells, found {}",
-                cells.len()
+            return Err(at(
+                ln,
+                1,
+                format!("expected 4 comma-separated cells, found {}", cells.len()),
             ));
         }
         let col = |k: usize| 1 + cells[..k].iter().map(|c| c.len() + 1).sum::<usize>();
-        let int = |k: usize, lo: u32, hi: u32, what: &str| -> Result<u32, String> {
+        let int = |k: usize, lo: u32, hi: u32, what: &str| -> Result<u32, CsvError> {
             let c = cells[k].trim();
             match c.parse::<u32>() {
                 Ok(v) if (lo..=hi).contains(&v) => Ok(v),
-                _ => Err(format!(
-                    "{name}:{ln}:{}: expected {what} {lo} to {hi}, found '{c}'",
-                    col(k)
+                _ => Err(at(
+                    ln,
+                    col(k),
+                    format!("expected {what} {lo} to {hi}, found '{c}'"),
                 )),
             }
         };
-        let val = |k: usize| -> Result<Option<f64>, String> {
+        let val = |k: usize| -> Result<Option<f64>, CsvError> {
             let c = cells[k].trim();
             if c.is_empty() {
                 return Ok(None);
             }
             match c.parse::<f64>() {
                 Ok(v) if v.is_finite() && v >= 0.0 => Ok(Some(v)),
-                _ => Err(format!("{name}:{ln}:{}: expected an irradiance >= 0 in W/m2 or an empty cell, found '{c}'", col(k))),
+                _ => Err(at(
+                    ln,
+                    col(k),
+                    format!("expected an irradiance >= 0 in W/m2 or an empty cell, found '{c}'"),
+                )),
             }
         };
         let row = Row {
@@ -162,16 +215,19 @@ pub fn read_csv(text: &str, name: &str) -> Result<Vec<Row>, String> {
             .iter()
             .any(|r| r.month == row.month && r.hour == row.hour)
         {
-            return Err(format!(
-                "{name}:{ln}:1: month {} hour {} given twice",
-                row.month, row.hour
+            return Err(at(
+                ln,
+                1,
+                format!("month {} hour {} given twice", row.month, row.hour),
             ));
         }
         rows.push(row);
     }
     if !header_seen {
-        return Err(format!(
-            "{name}:1:1: expected header '{HEADER}', found an empty file"
+        return Err(at(
+            1,
+            1,
+            format!("expected header '{HEADER}', found an empty file"),
         ));
     }
     Ok(rows)
@@ -181,8 +237,11 @@ pub fn read_csv(text: &str, name: &str) -> Result<Vec<Row>, String> {
 /// month that have a measured value.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Stats {
+    /// Hours compared.
     pub n: usize,
+    /// Mean of computed minus measured, W/m².
     pub bias: f64,
+    /// Root mean square of computed minus measured, W/m².
     pub rms: f64,
     /// Mean measured value over the same hours, for relative figures.
     pub mean_measured: f64,
@@ -285,18 +344,27 @@ mod tests {
             "m.csv",
         )
         .unwrap_err();
-        assert_eq!(e, "m.csv:2:1: expected month 1 to 12, found '13'");
+        assert_eq!(
+            (e.loc.line, e.loc.col, e.loc.file.as_str()),
+            (2, 1, "m.csv")
+        );
+        assert_eq!(
+            e.to_string(),
+            "m.csv:2:1: expected month 1 to 12, found '13'"
+        );
         let e = read_csv(
             "month,hour,direct_horizontal,diffuse_horizontal\n1,6,x,2\n",
             "m.csv",
         )
         .unwrap_err();
+        assert_eq!((e.loc.line, e.loc.col), (2, 5));
         assert_eq!(
-            e,
+            e.to_string(),
             "m.csv:2:5: expected an irradiance >= 0 in W/m2 or an empty cell, found 'x'"
         );
         assert!(read_csv("a,b\n", "m.csv")
             .unwrap_err()
+            .to_string()
             .starts_with("m.csv:1:1: expected header"));
         assert!(read_csv("", "m.csv").is_err());
     }
