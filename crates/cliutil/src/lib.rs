@@ -16,6 +16,21 @@
 //!
 //! Only binaries use this crate: libraries return typed errors and never
 //! print or exit.
+//!
+//! ```
+//! use std::ffi::OsString;
+//! // The provenance line quotes what a shell would need quoted.
+//! let args = ["-o", "out file.mog", "in.mog"].map(OsString::from);
+//! assert_eq!(
+//!     cliutil::command_line_from("mogtri", args),
+//!     "mogtri -o 'out file.mog' in.mog"
+//! );
+//! // Failures map to the exit codes every program shares.
+//! let f = cliutil::usage_error("month '13' out of range, expected 1 to 12");
+//! assert!(matches!(f, cliutil::Failure::Usage(_)));
+//! ```
+
+#![warn(missing_docs)]
 
 use std::ffi::OsString;
 use std::fmt;

@@ -10,6 +10,16 @@
 //!   printed by a test is swallowed by cargo's harness, so a plain `cargo
 //!   test` would pass without comparing anything. `RADIANCE_SKIP=1` is the
 //!   explicit opt-out (ignored under `CI=true`, which always fails).
+//!
+//! ```
+//! use testkit::{numeric_diff, Tol};
+//! // Numbers compare with a tolerance, words exactly.
+//! let tol = Tol::new(1e-3, 0.0);
+//! assert!(numeric_diff("void light sun 3 1.0000", "void light sun 3 1.0004", tol, true).is_none());
+//! assert!(numeric_diff("void light sun 3 1.0", "void light sun 3 1.1", tol, true).is_some());
+//! ```
+
+#![warn(missing_docs)]
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
@@ -168,11 +178,14 @@ fn run_golden_case(dir: &Path, program: &Path) {
 /// `|a-b| <= abs + rel * max(|a|,|b|)`.
 #[derive(Debug, Clone, Copy)]
 pub struct Tol {
+    /// Relative tolerance, of the larger magnitude.
     pub rel: f64,
+    /// Absolute tolerance, in the numbers' own units.
     pub abs: f64,
 }
 
 impl Tol {
+    /// A tolerance of `rel` relative plus `abs` absolute.
     pub const fn new(rel: f64, abs: f64) -> Tol {
         Tol { rel, abs }
     }
