@@ -1,6 +1,7 @@
-//! The binary, case by case: each folder of `tests/golden/` holds `cmd`
-//! (the arguments, split at spaces, run from the workspace root) and
-//! `expected` (exit status, stdout and stderr). `BLESS=1` rewrites them.
+//! The binary, case by case: each folder of `tests/golden/` is one
+//! behaviour in testkit's layout (`cmd`, one argument a line, run in the
+//! folder; the expected `stdout`, `stderr` and `status`); `BLESS=1`
+//! rewrites them and fails.
 //!
 //! The thesis's three examples are also asserted literally here, character
 //! for character, so a bless cannot move them.
@@ -49,35 +50,7 @@ fn thesis_examples_character_for_character() {
 #[test]
 fn golden_cases() {
     let dir = testkit::workspace_root().join("crates/genrad/tests/golden");
-    let mut names: Vec<_> = std::fs::read_dir(&dir)
-        .unwrap()
-        .map(|e| e.unwrap().path())
-        .collect();
-    names.sort();
-    assert!(names.len() >= 30);
-    // Every case is checked (and with BLESS=1 blessed) before failing.
-    let mut failed = Vec::new();
-    for case in names {
-        let cmd = std::fs::read_to_string(case.join("cmd")).unwrap();
-        let args: Vec<&str> = cmd.split_whitespace().collect();
-        let (status, stdout, stderr) = run(&args);
-        let actual = format!("status: {status}\n--- stdout\n{stdout}--- stderr\n{stderr}");
-        let expected = case.join("expected");
-        // Full-precision numbers may move in the last place with another
-        // libm; 1e-12 relative is still far tighter than any printed tool.
-        let bless = std::env::var("BLESS").is_ok_and(|v| v == "1");
-        if let (false, Ok(old)) = (bless, std::fs::read_to_string(&expected)) {
-            if testkit::numeric_diff(&old, &actual, testkit::Tol::new(1e-12, 1e-300), false)
-                .is_none()
-            {
-                continue;
-            }
-        }
-        if std::panic::catch_unwind(|| testkit::golden(&expected, &actual)).is_err() {
-            failed.push(case.display().to_string());
-        }
-    }
-    assert!(failed.is_empty(), "golden cases failed: {failed:#?}");
+    testkit::golden_cases(dir, env!("CARGO_BIN_EXE_genrad"), 40);
 }
 
 #[test]
