@@ -480,7 +480,7 @@ pub fn perez_sky(input: &PerezInput) -> Sky {
     }
     let (epsilon, delta) = perez_indices(zenith_deg, direct, diffuse, input.eccentricity);
     notes.push(format!(
-        "epsilon, delta, atmospheric precipitable water content : {epsilon:.4} {delta:.4} {:.4}",
+        "epsilon, delta, atmospheric precipitable water content : {epsilon:.4} {delta:.4} {:.4} (clearness, brightness, cm)",
         precipitable_water()
     ));
     let (diffuse_lum, direct_lum) = match input.units {

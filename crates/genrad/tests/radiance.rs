@@ -157,7 +157,8 @@ fn perez_skies_equal_real_gendaylit_under_ang() {
         assert!(
             numeric_diff(
                 real_ed.trim_start_matches("# "),
-                mine_ed,
+                // Ours names the units gendaylit leaves out.
+                mine_ed.trim_end_matches(" (clearness, brightness, cm)"),
                 Tol::new(0.0, 5.1e-5),
                 false
             )
