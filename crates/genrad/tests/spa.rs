@@ -1,7 +1,8 @@
 //! Our SPA against pvlib's (a published implementation of the same NREL
 //! algorithm): the checked-in reference (`tests/data/spa-pvlib.csv`, made by
 //! `scripts/bench/genrad-spa.py --test`) and, when pvlib is installed, a
-//! live run. Under `CI=true` a missing pvlib is a failure.
+//! live run. A missing pvlib fails the test unless `RADIANCE_SKIP=1` (never
+//! under `CI=true`).
 //!
 //! Tolerance: 1e-6 degrees. Both sides evaluate the same series in double
 //! precision, so they agree to rounding (observed: a few 1e-9 degrees).
@@ -103,13 +104,16 @@ fn spa_equals_pvlib_live() {
         .map(|o| o.status.success())
         .unwrap_or(false);
     if !has_pvlib {
-        if testkit::in_ci() {
+        // As for real Radiance: a skip note would be swallowed by the
+        // harness, so only an explicit RADIANCE_SKIP=1 (never under CI)
+        // skips the reference comparisons.
+        if testkit::in_ci() || !testkit::skip_requested() {
             panic!(
-                "pvlib not importable by {} under CI=true (pip install pvlib==0.16.1)",
+                "pvlib not importable by {}: run scripts/test, which installs it (or set RADIANCE_SKIP=1 to skip the comparisons with the references)",
                 python.display()
             );
         }
-        eprintln!("note: pvlib not installed; live SPA comparison skipped");
+        eprintln!("note: pvlib not installed; live SPA comparison skipped (RADIANCE_SKIP=1)");
         return;
     }
     // Every 37th reference instant, recomputed by pvlib now.
