@@ -37,9 +37,13 @@ pub fn sun_direction(altitude: f64, azimuth: f64) -> [f64; 3] {
 /// gensky's sky types.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CieSky {
+    /// CIE clear sky.
     Clear = 1,
+    /// CIE overcast sky.
     Overcast = 2,
+    /// Uniform sky.
     Uniform = 3,
+    /// CIE intermediate sky.
     Intermediate = 4,
 }
 
@@ -48,7 +52,9 @@ pub enum CieSky {
 pub struct CieInput {
     /// Solar altitude and azimuth in radians.
     pub altitude: f64,
+    /// Solar azimuth in radians, west of south.
     pub azimuth: f64,
+    /// The CIE sky type.
     pub sky: CieSky,
     /// gensky's `+s`/`+i` (true) or `-s`/`-i`.
     pub sun: bool,
@@ -91,18 +97,27 @@ pub enum SkyFunction {
     /// `skybr skybright.cal`: type, zenith, ground, then for clear and
     /// intermediate skies F2 and the sun direction.
     Cie {
+        /// The CIE sky type.
         sky: CieSky,
+        /// Zenith radiance, in the sky's units per sr.
         zenith: f64,
+        /// Ground radiance, the same units.
         ground: f64,
+        /// F2: the sky function's zenith value for this sun.
         f2: f64,
+        /// Sun direction (unit vector, x east, y north, z up).
         sun: [f64; 3],
     },
     /// `skybright perezlum.cal`: normalisation, ground, the five Perez
     /// coefficients a..e, the sun direction.
     Perez {
+        /// Normalisation: the radiance of relative luminance 1, in the sky's units per sr.
         norm: f64,
+        /// Ground radiance, the same units.
         ground: f64,
+        /// Perez's coefficients a to e.
         coeffs: [f64; 5],
+        /// Sun direction (unit vector, x east, y north, z up).
         sun: [f64; 3],
     },
 }
@@ -221,6 +236,7 @@ pub enum PerezUnits {
 pub struct PerezInput {
     /// Solar altitude and azimuth in radians.
     pub altitude: f64,
+    /// Solar azimuth in radians, west of south.
     pub azimuth: f64,
     /// Direct normal irradiance, W/m² (`-W`, first value).
     pub direct_normal: f64,
@@ -230,11 +246,13 @@ pub struct PerezInput {
     /// [`eccentricity`] of the day of the year (real gendaylit under `-ang`
     /// uses day 0).
     pub eccentricity: f64,
+    /// The sky's output units (`-O`).
     pub units: PerezUnits,
     /// Write a sun (gendaylit's default; `-s` or `-c` turn it off).
     pub sun: bool,
     /// gendaylit's `-c`: no sun, and no lowering of the sun to 87 degrees.
     pub cloudy: bool,
+    /// Ground reflectance (`-g`).
     pub ground_reflectance: f64,
     /// Normalise exactly instead of by gendaylit's 145-point sum.
     pub exact_norm: bool,
@@ -398,6 +416,25 @@ fn gendaylit_air_mass(zenith_deg: f64) -> f64 {
     1.0 / (z.to_radians().cos() + 0.15 * ((93.885 - z).ln() * -1.253).exp())
 }
 
+/// Perez's sky clearness ε and brightness Δ for a sun zenith angle
+/// (degrees), direct normal and diffuse horizontal irradiance (W/m², not
+/// negative) and the eccentricity correction, within gendaylit's range
+/// limits (Wienold 2009): ε in [1, 12.01), Δ in [0.01, 0.6].
+pub fn perez_indices(zenith_deg: f64, direct: f64, diffuse: f64, eccentricity: f64) -> (f64, f64) {
+    let m = gendaylit_air_mass(zenith_deg);
+    let mut delta = diffuse * m / (SOLAR_CONSTANT_E * eccentricity);
+    let z3 = 1.041 * zenith_deg.to_radians().powi(3);
+    let mut epsilon = ((diffuse + direct) / diffuse + z3) / (1.0 + z3);
+    if epsilon.is_nan() || epsilon < SKYCLEAR_INF {
+        epsilon = SKYCLEAR_INF;
+    }
+    if epsilon > SKYCLEAR_SUP {
+        epsilon = SKYCLEAR_SUP - 0.001;
+    }
+    delta = delta.clamp(SKYBRIG_INF, SKYBRIG_SUP);
+    (epsilon, delta)
+}
+
 /// gendaylit (Delaunay 1994, Perez 1993) under `-ang alt az -W dir dif`.
 ///
 /// Returns the sky, or a warning and the "error sky" (all zero) that real
@@ -441,20 +478,9 @@ pub fn perez_sky(input: &PerezInput) -> Sky {
     if direct > SOLAR_CONSTANT_E {
         return error_sky(notes, "direct irradiance exceeds solar constant");
     }
-    let m = gendaylit_air_mass(zenith_deg);
-    let mut delta = diffuse * m / (SOLAR_CONSTANT_E * input.eccentricity);
-    let z3 = 1.041 * zenith_deg.to_radians().powi(3);
-    let mut epsilon = ((diffuse + direct) / diffuse + z3) / (1.0 + z3);
-    // gendaylit's range limits (Wienold 2009).
-    if epsilon.is_nan() || epsilon < SKYCLEAR_INF {
-        epsilon = SKYCLEAR_INF;
-    }
-    if epsilon > SKYCLEAR_SUP {
-        epsilon = SKYCLEAR_SUP - 0.001;
-    }
-    delta = delta.clamp(SKYBRIG_INF, SKYBRIG_SUP);
+    let (epsilon, delta) = perez_indices(zenith_deg, direct, diffuse, input.eccentricity);
     notes.push(format!(
-        "epsilon, delta, atmospheric precipitable water content : {epsilon:.4} {delta:.4} {:.4}",
+        "epsilon, delta, atmospheric precipitable water content : {epsilon:.4} {delta:.4} {:.4} (clearness, brightness, cm)",
         precipitable_water()
     ));
     let (diffuse_lum, direct_lum) = match input.units {
@@ -730,7 +756,9 @@ pub fn horizontal_irradiance_naive(f: &SkyFunction, (nt, np): Resolution) -> f64
 /// horizontal diffuse value, the one asked for, and their ratio.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Closure {
+    /// The sky's horizontal irradiance without its sun, integrated over the hemisphere, in the sky's units.
     pub integrated: f64,
+    /// The horizontal diffuse value asked for, in the same units.
     pub target: f64,
 }
 
@@ -771,18 +799,19 @@ pub fn num(x: f64) -> String {
 
 /// Writes the sky as Radiance scene text (without the provenance line).
 /// With `scene`, adds the glow sources for sky and ground so it renders.
-pub fn write_sky(sky: &Sky, closure: Option<&Closure>, scene: bool, out: &mut String) {
+/// `unit` names the units of the sky's numbers in the comments.
+pub fn write_sky(sky: &Sky, closure: Option<&Closure>, scene: bool, out: &mut String, unit: &str) {
     use std::fmt::Write;
     for n in &sky.notes {
         let _ = writeln!(out, "# {n}");
     }
     if let Some(g) = sky.ground_ambient {
-        let _ = writeln!(out, "# Ground ambient level: {}", num(g));
+        let _ = writeln!(out, "# Ground ambient level: {} per sr in {unit}", num(g));
     }
     if let Some(c) = closure {
         let _ = writeln!(
             out,
-            "# hemisphere check: horizontal diffuse {:.6} integrated, {:.6} asked for ({:+.3}%)",
+            "# hemisphere check: horizontal diffuse {:.6} integrated, {:.6} asked for ({:+.3}%) in {unit}, the sky without its sun",
             c.integrated,
             c.target,
             100.0 * c.error()

@@ -12,7 +12,7 @@ const TOL: Tol = Tol::new(6e-4, 1e-6);
 
 fn ours(s: &sky::Sky) -> String {
     let mut t = String::new();
-    sky::write_sky(s, None, false, &mut t);
+    sky::write_sky(s, None, false, &mut t, "W/m2");
     t
 }
 
@@ -157,7 +157,8 @@ fn perez_skies_equal_real_gendaylit_under_ang() {
         assert!(
             numeric_diff(
                 real_ed.trim_start_matches("# "),
-                mine_ed,
+                // Ours names the units gendaylit leaves out.
+                mine_ed.trim_end_matches(" (clearness, brightness, cm)"),
                 Tol::new(0.0, 5.1e-5),
                 false
             )
