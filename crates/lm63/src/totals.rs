@@ -348,7 +348,7 @@ pub fn totals(p: &Photometry) -> Totals {
             }
         }
     }
-    let rated = (!p.is_absolute()).then(|| p.lamps.value as f64 * p.lumens_per_lamp.value);
+    let rated = (!p.is_absolute()).then_some(p.lamps.value as f64 * p.lumens_per_lamp.value);
     Totals {
         lumens,
         lumens_down: down,

@@ -433,7 +433,7 @@ fn mutated_files_never_panic() {
             }
         }
         let cut = (rng.next() as usize) % (b.len() + 1);
-        if rng.next() % 8 == 0 {
+        if rng.next() & 7 == 0 {
             b.truncate(cut);
         }
         match Photometry::parse(&b, "f.ies") {

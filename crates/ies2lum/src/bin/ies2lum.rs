@@ -1,1 +1,212 @@
-fn main() {}
+use clap::Parser;
+use cliutil::{input_error, usage_error, Failure};
+use ies2lum::convert::{convert, Options, OutUnits};
+use std::io::{Read, Write};
+use std::path::{Path, PathBuf};
+
+/// Convert IES LM-63 photometry to a Radiance luminaire, as ies2rad does.
+///
+/// Writes ROOT.rad (the scene description: a brightdata distribution over
+/// Radiance's source.cal, a light, and the emitting surface centred on the
+/// origin, aimed down -Z, the 0-degree photometric plane along +X), ROOT.dat
+/// (the candela table in Radiance watts per steradian, candela / 179), and
+/// ROOT%.dat for tilt data (over tilt.cal). ROOT is -o, else the input's
+/// name without its extension. Reads LM-63-1986 to -2019; type A
+/// photometry is refused, as by ies2rad. The output renders in real
+/// Radiance and in radtrace with Radiance's source.cal and tilt.cal on
+/// RAYPATH.
+///
+/// --json writes no files: it prints the totals a designer checks against a
+/// data sheet: lumens integrated from the candela table (below and above
+/// the horizontal), rated lamp lumens and efficiency, peak candela, beam
+/// (50 %) and field (10 %) angles in the principal planes, the LM-63
+/// edition, symmetry and opening.
+#[derive(Parser, Debug)]
+#[command(
+    name = "ies2lum",
+    version,
+    after_help = "EXAMPLES:
+  ies2lum -t default downlight.ies            # downlight.rad, downlight.dat
+  ies2lum -dm/1000 -o lum/spot spot.ies       # millimetre scene: lum/spot.rad
+  ies2lum -m 0.8 -c 1 0.9 0.8 -s panel.ies | oconv - room.rad > room.oct
+  ies2lum --json downlight.ies | jq .lumens"
+)]
+struct Args {
+    /// IES LM-63 file; `-` or none reads standard input (then -o is needed).
+    file: Option<PathBuf>,
+    /// Root name of the output files (ROOT.rad, ROOT.dat, ROOT%.dat).
+    #[arg(short = 'o', value_name = "ROOT")]
+    output: Option<String>,
+    /// Write the scene description to standard output instead of ROOT.rad
+    /// (the data files are still written).
+    #[arg(short = 's')]
+    stdout: bool,
+    /// Multiply the output by M (lamp lumen depreciation, dimming, ...).
+    #[arg(short = 'm', value_name = "M", default_value_t = 1.0)]
+    multiplier: f64,
+    /// Colour of the light, RGB (default 1 1 1).
+    #[arg(short = 'c', num_args = 3, value_names = ["R", "G", "B"], allow_negative_numbers = true)]
+    colour: Option<Vec<f64>>,
+    /// Lamp type: `default` uses the -c colour and says nothing more.
+    #[arg(short = 't', value_name = "LAMP")]
+    lamp: Option<String>,
+    /// Output length unit: m, c, i or f (metres, centimetres, inches, feet),
+    /// optionally /N for units of 1/N: -dm/1000 is millimetres.
+    #[arg(short = 'd', value_name = "UNITS", default_value = "m")]
+    units: String,
+    /// Print the photometric totals as JSON; write no files.
+    #[arg(long)]
+    json: bool,
+    /// Treat warnings (missing keywords, replaced shapes) as errors.
+    #[arg(long)]
+    strict: bool,
+}
+
+const PROG: &str = "ies2lum";
+
+fn main() -> std::process::ExitCode {
+    let args: Args = cliutil::parse_args();
+    cliutil::run(PROG, || run(&args))
+}
+
+fn write_file(path: &Path, text: &str) -> Result<(), Failure> {
+    let mut out = cliutil::Output::create(Some(path))?;
+    out.write_all(text.as_bytes())?;
+    out.finish()
+}
+
+fn run(a: &Args) -> Result<(), Failure> {
+    if !(a.multiplier.is_finite() && a.multiplier > 0.0) {
+        return Err(usage_error(format!(
+            "-m {}: expected a positive multiplier",
+            a.multiplier
+        )));
+    }
+    let units = OutUnits::parse(&a.units).ok_or_else(|| {
+        usage_error(format!(
+            "-d {}: expected m, c, i or f, optionally followed by /N (e.g. m/1000)",
+            a.units
+        ))
+    })?;
+    let colour = match &a.colour {
+        Some(c) if c.iter().all(|v| v.is_finite() && *v >= 0.0) => [c[0], c[1], c[2]],
+        Some(c) => {
+            return Err(usage_error(format!(
+                "-c {} {} {}: expected three colour values of 0 or more",
+                c[0], c[1], c[2]
+            )))
+        }
+        None => [1.0, 1.0, 1.0],
+    };
+    if let Some(t) = &a.lamp {
+        if t != "default" {
+            return Err(usage_error(format!(
+                "-t {t}: unknown lamp type: expected 'default' (give the colour with -c)"
+            )));
+        }
+    }
+    let name = cliutil::input_name(a.file.as_deref());
+    let mut bytes = Vec::new();
+    match a.file.as_deref() {
+        Some(p) if p.as_os_str() != "-" => {
+            bytes =
+                std::fs::read(p).map_err(|e| input_error(format!("{name}: cannot open: {e}")))?
+        }
+        _ => {
+            std::io::stdin().read_to_end(&mut bytes)?;
+        }
+    }
+    let mut p = lm63::Photometry::parse(&bytes, &name).map_err(|e| input_error(e.to_string()))?;
+    let mut warnings = cliutil::Warnings::new(PROG, a.strict);
+    for w in &p.warnings {
+        warnings.warn(
+            &format!("{:?}", std::mem::discriminant(&w.kind)),
+            &w.to_string(),
+        )?;
+    }
+    let dir = match a.file.as_deref() {
+        Some(f) if f.as_os_str() != "-" => f.parent().map(Path::to_path_buf).unwrap_or_default(),
+        _ => PathBuf::new(),
+    };
+    let mut tilt_name = None;
+    if let lm63::Tilt::File { name: tf, .. } = p.tilt.clone() {
+        let path = dir.join(&tf);
+        let tb = std::fs::read(&path).map_err(|e| {
+            input_error(format!(
+                "{}: TILT={tf}: cannot open '{}': {e}",
+                p.tilt_loc,
+                path.display()
+            ))
+        })?;
+        p.resolve_tilt(&tb, &path.display().to_string())
+            .map_err(|e| input_error(e.to_string()))?;
+        tilt_name = Some(
+            Path::new(&tf)
+                .file_stem()
+                .unwrap_or_default()
+                .to_string_lossy()
+                .into_owned(),
+        );
+    }
+    if a.json {
+        let mut out = cliutil::Output::create(None)?;
+        writeln!(out, "{}", ies2lum::report::json(&name, &p, a.multiplier))?;
+        warnings.summarize();
+        return out.finish();
+    }
+    let root = match (&a.output, a.file.as_deref()) {
+        (Some(o), _) => o.clone(),
+        (None, Some(f)) if f.as_os_str() != "-" => f
+            .file_stem()
+            .unwrap_or_default()
+            .to_string_lossy()
+            .into_owned(),
+        _ => {
+            return Err(usage_error(
+                "reading standard input: expected -o ROOT to name the output files",
+            ))
+        }
+    };
+    // a tilt file's data goes beside the other outputs, named after it
+    let tilt_name = tilt_name.map(|t| match root.rfind('/') {
+        Some(i) => format!("{}/{t}", &root[..i]),
+        None => t,
+    });
+    let opts = Options {
+        multiplier: a.multiplier,
+        colour,
+        lamp_given: a.lamp.is_some(),
+        units,
+        name: root.clone(),
+        tilt_name,
+    };
+    let lum = convert(&p, &opts).map_err(|e| input_error(e.to_string()))?;
+    for w in &lum.warnings {
+        warnings.warn(w, &format!("{name}: {w}"))?;
+    }
+    let rad = format!("{}\n{}", cliutil::provenance_line(PROG), lum.rad);
+    write_file(Path::new(&format!("{root}.dat")), &lum.dat)?;
+    if let Some((troot, tdat)) = &lum.tilt {
+        write_file(Path::new(&format!("{troot}%.dat")), tdat)?;
+    }
+    if a.stdout {
+        let mut out = cliutil::Output::create(None)?;
+        out.write_all(rad.as_bytes())?;
+        out.finish()?;
+    } else {
+        write_file(Path::new(&format!("{root}.rad")), &rad)?;
+    }
+    warnings.summarize();
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    #[test]
+    fn verify_cli() {
+        Args::command().debug_assert();
+    }
+}
