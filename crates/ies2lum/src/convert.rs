@@ -142,10 +142,15 @@ impl std::fmt::Display for ConvertError {
 
 impl std::error::Error for ConvertError {}
 
-/// Shortest round-trip text of a number, `-0` written `0`.
+/// Shortest round-trip text of a number, `-0` written `0`; plain for
+/// 1e-5 <= |x| < 1e16, else `1.5e-67` form (Radiance reads words of
+/// limited length, and a plain 1e-67 would be 70 characters).
 pub fn num(x: f64) -> String {
+    let a = x.abs();
     if x == 0.0 {
         "0".into()
+    } else if !(1e-5..1e16).contains(&a) {
+        format!("{x:e}")
     } else {
         format!("{x}")
     }

@@ -1,0 +1,69 @@
+#!/usr/bin/env python3
+"""Writes the library's IES files from analytic distributions.
+
+There is no maker's file here (no internet, and their licences vary), so each
+fixture's photometry is sampled from a distribution whose lumens are known in
+closed form; index.toml gives those lumens and a test checks the integrated
+tables against them. Run from this folder: python3 gen-ies.py
+"""
+import math
+
+def fmt(x):
+    s = "%.6g" % x
+    return "0" if s in ("0", "-0") else s
+
+def wrap(values, per_line=10):
+    vs = [fmt(v) for v in values]
+    return "\n".join(" ".join(vs[i:i + per_line]) for i in range(0, len(vs), per_line))
+
+def write(name, header, labels, lamps, dims, vertical, horizontal, candela, watts, units=2):
+    lines = [header] + labels + ["TILT=NONE"]
+    lines.append("%d -1 1 %d %d 1 %d %s" % (lamps, len(vertical), len(horizontal), units, dims))
+    lines.append("1 1 %s" % fmt(watts))
+    lines.append(wrap(vertical))
+    lines.append(wrap(horizontal))
+    for row in candela:
+        lines.append(wrap(row))
+    with open(name, "w", newline="\r\n") as f:
+        f.write("\n".join(lines) + "\n")
+
+# downlight-cosine: a 600 x 600 mm Lambertian panel, I = I0 cos(theta),
+# flux pi I0 = 3000 lm
+i0 = 3000 / math.pi
+v = [5.0 * k for k in range(19)]
+write("downlight-cosine.ies", "IESNA:LM-63-2002",
+      ["[TEST] analytic: I = I0 cos(theta), I0 = 3000/pi cd",
+       "[MANUFAC] seeing-the-light library (no maker)",
+       "[LUMCAT] downlight-cosine",
+       "[LUMINAIRE] recessed 600 x 600 mm opal panel, Lambertian",
+       "[MORE] sampled every 5 degrees; flux 3000 lm in closed form"],
+      1, "0.6 0.6 0", v, [0.0], [[i0 * math.cos(math.radians(t)) for t in v]], 36)
+
+# batwing-linear: 1200 x 300 mm, I = I0 cos(theta) (1 + 3 sin^2(theta) sin^2(phi)),
+# batwing across the luminaire (C90-C270); flux I0 (pi + 3 pi / 4) = 4000 lm
+i0 = 4000 / (7 * math.pi / 4)
+v = [2.5 * k for k in range(37)]
+h = [22.5 * k for k in range(5)]
+write("batwing-linear.ies", "IESNA:LM-63-1995",
+      ["[TEST] analytic: I = I0 cos(theta) (1 + 3 sin^2 theta sin^2 phi), I0 = 16000/(7 pi) cd",
+       "[MANUFAC] seeing-the-light library (no maker)",
+       "[LUMCAT] batwing-linear",
+       "[LUMINAIRE] linear batwing louvre, 1200 x 300 mm",
+       "[_GENERATOR] gen-ies.py"],
+      2, "0.3 1.2 0", v, h,
+      [[i0 * math.cos(math.radians(t)) * (1 + 3 * math.sin(math.radians(t)) ** 2 * math.sin(math.radians(p)) ** 2)
+        for t in v] for p in h], 58)
+
+# spot-narrow: 80 mm circular, I = I0 cos^40(theta); flux 2 pi I0 / 41 = 800 lm;
+# beam 2 acos(2^(-1/40)) = 21.3 degrees
+n = 40
+i0 = 800 * (n + 1) / (2 * math.pi)
+v = [1.0 * k for k in range(91)]
+write("spot-narrow.ies", "IES:LM-63-2019",
+      ["[TEST] analytic: I = I0 cos^40(theta), I0 = 16400/pi cd",
+       "[TESTLAB] none: sampled from a formula",
+       "[ISSUEDATE] 2026-12-17",
+       "[MANUFAC] seeing-the-light library (no maker)",
+       "[LUMCAT] spot-narrow",
+       "[LUMINAIRE] narrow spot, 80 mm aperture"],
+      1, "-0.08 -0.08 0", v, [0.0], [[i0 * math.cos(math.radians(t)) ** n for t in v]], 10)
