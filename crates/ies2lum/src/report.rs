@@ -63,8 +63,14 @@ pub fn json(file: &str, p: &Photometry, multiplier: f64) -> String {
     let _ = write!(o, ",\"input_watts\":{}", num(p.input_watts.value));
     let _ = write!(o, ",\"candela_factor\":{}", num(p.candela_factor() * m));
     let _ = write!(o, ",\"lumens\":{}", num(t.lumens * m));
-    let _ = write!(o, ",\"lumens_down\":{}", num(t.lumens_down * m));
-    let _ = write!(o, ",\"lumens_up\":{}", num(t.lumens_up * m));
+    // below and above the horizontal: type C only (A and B have no up)
+    let c = p.photometric_type.value == lm63::PhotometricType::C;
+    let _ = write!(
+        o,
+        ",\"lumens_down\":{}",
+        opt(c.then_some(t.lumens_down * m))
+    );
+    let _ = write!(o, ",\"lumens_up\":{}", opt(c.then_some(t.lumens_up * m)));
     let _ = write!(o, ",\"rated_lumens\":{}", opt(t.rated_lumens));
     let _ = write!(o, ",\"efficiency\":{}", opt(t.efficiency.map(|e| e * m)));
     let _ = write!(
