@@ -71,9 +71,8 @@ pub struct Options {
     pub multiplier: f64,
     /// RGB of the light (`-c`, or a lamp colour).
     pub colour: [f64; 3],
-    /// Whether a lamp type was chosen (`-t`); without one the output says
-    /// the default colour was used, as ies2rad does.
-    pub lamp_given: bool,
+    /// What the header says about the lamp, as ies2rad writes it.
+    pub lamp: LampNote,
     /// Output unit.
     pub units: OutUnits,
     /// The luminaire's root name as the files refer to each other: the
@@ -89,12 +88,24 @@ impl Default for Options {
         Options {
             multiplier: 1.0,
             colour: [1.0, 1.0, 1.0],
-            lamp_given: false,
+            lamp: LampNote::Unknown,
             units: OutUnits::metres(),
             name: "luminaire".into(),
             tilt_name: None,
         }
     }
+}
+
+/// How the light's colour was chosen.
+#[derive(Debug, Clone, PartialEq)]
+pub enum LampNote {
+    /// Chosen on the command line (`-t`): nothing is said.
+    Chosen,
+    /// Found from the file's lamp keywords in a lamp table: the header
+    /// gives its chromaticity and depreciation.
+    FromLabel(crate::lamps::Lamp),
+    /// No lamp found: the header says the default colour was used.
+    Unknown,
 }
 
 /// The Radiance text of one luminaire.
@@ -405,9 +416,21 @@ pub fn convert(p: &Photometry, o: &Options) -> Result<Luminaire, ConvertError> {
             let _ = writeln!(rad, "#<[MORE] {more}");
         }
     }
-    if !o.lamp_given {
-        warnings.push("no lamp type: used the default colour".to_string());
-        rad.push_str("# Unknown lamp type (used default)\n");
+    match &o.lamp {
+        LampNote::Chosen => {}
+        LampNote::FromLabel(l) => {
+            let _ = writeln!(
+                rad,
+                "# CIE(x,y) = ({},{})\n# Depreciation = {}%",
+                num(l.x),
+                num(l.y),
+                num(100.0 * l.depreciation)
+            );
+        }
+        LampNote::Unknown => {
+            warnings.push("no lamp type: used the default colour".to_string());
+            rad.push_str("# Unknown lamp type (used default)\n");
+        }
     }
     let name = base(&o.name);
     let modifier = match tilt {

@@ -3,6 +3,8 @@
 //! * [`convert`]: what Radiance's `ies2rad` writes for a photometric file
 //!   (a `brightdata` distribution over `source.cal`, a `light`, the
 //!   emitting surfaces) and the candela data file, as text.
+//! * [`lamps`]: lamp colours from a table in the layout of Radiance's
+//!   `lamp.tab`, matched against the file's lamp keywords as ies2rad does.
 //! * [`report`]: the totals a designer checks, as JSON.
 //! * [`library`]: the luminaire library of `libraries/luminaires/`, by
 //!   name: a model-conversion step asks it for the Radiance text of the
@@ -30,5 +32,6 @@
 #![warn(missing_docs)]
 
 pub mod convert;
+pub mod lamps;
 pub mod library;
 pub mod report;

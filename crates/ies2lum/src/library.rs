@@ -440,7 +440,7 @@ impl Library {
             Kind::Ies { .. } => {
                 let p = self.photometry(e)?.expect("an IES entry has photometry");
                 let opts = Options {
-                    lamp_given: true,
+                    lamp: convert::LampNote::Chosen,
                     name: id.clone(),
                     ..Default::default()
                 };

@@ -13,6 +13,8 @@ struct Case {
     ies: &'static str,
     /// sensor points: origin and the direction the sensor faces
     points: Vec<[f64; 6]>,
+    /// options given to both converters
+    args: &'static [&'static str],
     /// whether the bundled renderer is checked too. Not for spheres,
     /// boxes with luminous sides and cylinders: there radtrace differs
     /// from rtrace by 1 to 50 % on the same scene (it samples a `cylinder`
@@ -58,48 +60,71 @@ fn cases() -> Vec<Case> {
             ies: "IESNA:LM-63-2002\n[TEST] t\n[MANUFAC] m\nTILT=NONE\n1 1000 1 5 3 1 2 0.3 0.3 0.0\n1.0 1.0 40\n0 22.5 45 67.5 90\n0 45 90\n800 700 500 200 0\n800 650 420 150 0\n800 600 400 100 0\n",
             points: below(-2.0),
             radtrace: true,
+            args: &["-t", "default"],
         },
         Case {
             name: "disk-axial-2019",
             ies: "IES:LM-63-2019\n[TEST] t\n[TESTLAB] l\n[ISSUEDATE] 2020-01-01\n[MANUFAC] m\nTILT=NONE\n1 -1 1.5 7 1 1 2 -0.2 -0.2 0\n1 1.10000 20\n0 15 30 45 60 75 90\n0\n1200 1100 900 600 300 80 0\n",
             points: below(-2.5),
             radtrace: true,
+            args: &["-t", "default"],
         },
         Case {
             name: "sphere-2002",
             ies: "IESNA:LM-63-2002\n[TEST] t\n[MANUFAC] m\nTILT=NONE\n1 -1 1 7 1 1 2 -0.1 -0.1 -0.1\n1 1 60\n0 30 60 90 120 150 180\n0\n60 62 64 66 64 60 20\n",
             points: around(),
             radtrace: false,
+            args: &["-t", "default"],
         },
         Case {
             name: "box-bilateral-1991",
             ies: "IESNA91\n[TEST] t\n[MANUFAC] m\nTILT=NONE\n2 2000 1 7 3 1 2 0.6 1.2 0.1\n0.95 0.9 70\n0 30 60 90 120 150 180\n0 90 180\n900 800 500 200 100 50 20\n900 700 400 150 80 40 20\n900 600 300 100 60 30 20\n",
             points: around(),
             radtrace: false,
+            args: &["-t", "default"],
         },
         Case {
             name: "cylinder-full-2002",
             ies: "IESNA:LM-63-2002\n[TEST] t\n[MANUFAC] m\nTILT=NONE\n1 -1 1 5 5 1 2 -0.15 -0.15 0.3\n1 1 30\n0 45 90 135 180\n0 90 180 270 360\n300 280 250 200 100\n300 260 220 150 80\n300 240 200 120 60\n300 260 220 150 80\n300 280 250 200 100\n",
             points: around(),
             radtrace: false,
+            args: &["-t", "default"],
         },
         Case {
             name: "bilateral-90-270-1995",
             ies: "IESNA:LM-63-1995\n[TEST] t\n[MANUFAC] m\nTILT=NONE\n1 -1 1 4 3 1 2 0.4 0.2 0\n1 1 30\n0 30 60 90\n90 180 270\n500 400 200 0\n500 300 100 0\n500 200 50 0\n",
             points: below(-2.0),
             radtrace: true,
+            args: &["-t", "default"],
         },
         Case {
             name: "tilt-include-1986",
             ies: "ACME 1986 free text label\nTILT=INCLUDE\n1\n5\n0 30 60 90 120\n1 .95 .9 .85 .8\n1 1000 1 4 1 1 1 1 1 0\n1 1 100\n0 30 60 90\n0\n400 350 200 0\n",
             points: below(-3.0),
             radtrace: true,
+            args: &["-t", "default"],
         },
         Case {
             name: "type-b-2002",
             ies: "IESNA:LM-63-2002\n[TEST] t\n[MANUFAC] m\nTILT=NONE\n1 -1 1 5 3 2 2 0.5 0.3 0\n1 1 400\n-90 -45 0 45 90\n0 45 90\n0 3000 9000 3000 0\n0 2000 5000 2000 0\n0 100 300 100 0\n",
             points: below(-3.0),
             radtrace: true,
+            args: &["-t", "default"],
+        },
+        // the lamp colour from the [LAMP] keyword and Radiance's lamp.tab
+        Case {
+            name: "lamp-keyword-2002",
+            ies: "IESNA:LM-63-2002\n[TEST] t\n[MANUFAC] m\n[LAMP] 1 x 100W incandescent A19\nTILT=NONE\n1 1000 1 5 1 1 2 0.3 0.3 0.0\n1.0 1.0 100\n0 22.5 45 67.5 90\n0\n800 700 500 200 0\n",
+            points: below(-2.0),
+            radtrace: true,
+            args: &[],
+        },
+        Case {
+            name: "lamp-option-2002",
+            ies: "IESNA:LM-63-2002\n[TEST] t\n[MANUFAC] m\nTILT=NONE\n1 1000 1 5 1 1 2 0.3 0.3 0.0\n1.0 1.0 100\n0 22.5 45 67.5 90\n0\n800 700 500 200 0\n",
+            points: below(-2.0),
+            radtrace: true,
+            args: &["-t", "sodium", "-m", "0.8"],
         },
     ]
 }
@@ -191,7 +216,8 @@ fn illuminance_matches_ies2rad_in_rtrace_and_radtrace() {
         let theirs = rad
             .cmd("ies2rad")
             .current_dir(d)
-            .args(["-t", "default", "-dm", "-o", "theirs", "in.ies"])
+            .args(case.args)
+            .args(["-dm", "-o", "theirs", "in.ies"])
             .output()
             .unwrap();
         assert!(
@@ -202,7 +228,9 @@ fn illuminance_matches_ies2rad_in_rtrace_and_radtrace() {
         );
         let ours = Command::new(env!("CARGO_BIN_EXE_ies2lum"))
             .current_dir(d)
-            .args(["-t", "default", "-o", "ours", "in.ies"])
+            .env("RAYPATH", format!(".:{}", rad.lib.display()))
+            .args(case.args)
+            .args(["-o", "ours", "in.ies"])
             .output()
             .unwrap();
         assert!(

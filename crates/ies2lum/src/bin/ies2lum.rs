@@ -1,6 +1,7 @@
 use clap::Parser;
 use cliutil::{input_error, usage_error, Failure};
-use ies2lum::convert::{convert, Options, OutUnits};
+use ies2lum::convert::{convert, LampNote, Options, OutUnits};
+use ies2lum::lamps::LampTable;
 use std::io::{Read, Write};
 use std::path::{Path, PathBuf};
 
@@ -47,9 +48,15 @@ struct Args {
     /// Colour of the light, RGB (default 1 1 1).
     #[arg(short = 'c', num_args = 3, value_names = ["R", "G", "B"], allow_negative_numbers = true)]
     colour: Option<Vec<f64>>,
-    /// Lamp type: `default` uses the -c colour and says nothing more.
+    /// Lamp type, looked up in the lamp table (`default`: the -c colour).
+    /// Without -t the file's [LAMP] and [LAMPCAT] keywords are looked up,
+    /// as ies2rad does; the colour then carries the lamp's depreciation.
     #[arg(short = 't', value_name = "LAMP")]
     lamp: Option<String>,
+    /// Lamp table in the layout of Radiance's lamp.tab, found along
+    /// RAYPATH unless it names a directory.
+    #[arg(short = 'f', value_name = "FILE", default_value = "lamp.tab")]
+    lamp_table: String,
     /// Output length unit: m, c, i or f (metres, centimetres, inches, feet),
     /// optionally /N for units of 1/N: -dm/1000 is millimetres.
     #[arg(short = 'd', value_name = "UNITS", default_value = "m")]
@@ -75,6 +82,66 @@ fn write_file(path: &Path, text: &str) -> Result<(), Failure> {
     out.finish()
 }
 
+/// The lamp table, as ies2rad finds it: along RAYPATH (Radiance's default
+/// `.:/usr/local/lib/ray` when unset) unless the name holds a `/`.
+fn lamp_table(name: &str) -> Result<Option<LampTable>, Failure> {
+    let path = if name.contains('/') {
+        Some(PathBuf::from(name))
+    } else {
+        let rp = std::env::var("RAYPATH").unwrap_or_else(|_| ".:/usr/local/lib/ray".into());
+        rp.split(':')
+            .map(|d| Path::new(if d.is_empty() { "." } else { d }).join(name))
+            .find(|p| p.is_file())
+    };
+    let Some(path) = path.filter(|p| p.is_file()) else {
+        return Ok(None);
+    };
+    let text = std::fs::read(&path)
+        .map_err(|e| input_error(format!("{}: cannot open: {e}", path.display())))?;
+    let text: String = text.iter().map(|&b| b as char).collect();
+    LampTable::parse(&text, &path.display().to_string())
+        .map(Some)
+        .map_err(|e| input_error(e.to_string()))
+}
+
+/// The light's colour and what the header says about it, by ies2rad's rules.
+fn choose_lamp(
+    a: &Args,
+    p: &lm63::Photometry,
+    colour: [f64; 3],
+    warnings: &mut cliutil::Warnings,
+) -> Result<([f64; 3], LampNote), Failure> {
+    if a.lamp.as_deref() == Some("default") {
+        return Ok((colour, LampNote::Chosen));
+    }
+    let Some(table) = lamp_table(&a.lamp_table)? else {
+        warnings.warn(
+            "no-lamp-data",
+            &format!(
+                "{}: no lamp data (not found along RAYPATH): used the default colour",
+                a.lamp_table
+            ),
+        )?;
+        return Ok((colour, LampNote::Chosen));
+    };
+    match &a.lamp {
+        Some(t) => match table.lookup(t) {
+            Some(l) => Ok((l.rgb, LampNote::Chosen)),
+            None => {
+                warnings.warn(
+                    "unknown-lamp",
+                    &format!("-t {t}: unknown lamp type: used the default colour"),
+                )?;
+                Ok((colour, LampNote::Chosen))
+            }
+        },
+        None => match table.for_photometry(p) {
+            Some(l) => Ok((l.rgb, LampNote::FromLabel(l))),
+            None => Ok((colour, LampNote::Unknown)),
+        },
+    }
+}
+
 fn run(a: &Args) -> Result<(), Failure> {
     if !(a.multiplier.is_finite() && a.multiplier > 0.0) {
         return Err(usage_error(format!(
@@ -98,13 +165,6 @@ fn run(a: &Args) -> Result<(), Failure> {
         }
         None => [1.0, 1.0, 1.0],
     };
-    if let Some(t) = &a.lamp {
-        if t != "default" {
-            return Err(usage_error(format!(
-                "-t {t}: unknown lamp type: expected 'default' (give the colour with -c)"
-            )));
-        }
-    }
     let name = cliutil::input_name(a.file.as_deref());
     let mut bytes = Vec::new();
     match a.file.as_deref() {
@@ -172,10 +232,11 @@ fn run(a: &Args) -> Result<(), Failure> {
         Some(i) => format!("{}/{t}", &root[..i]),
         None => t,
     });
+    let (colour, lamp) = choose_lamp(a, &p, colour, &mut warnings)?;
     let opts = Options {
         multiplier: a.multiplier,
         colour,
-        lamp_given: a.lamp.is_some(),
+        lamp,
         units,
         name: root.clone(),
         tilt_name,
