@@ -303,7 +303,7 @@ impl LampTable {
                     .map(|s| s.parse::<f64>())
                     .collect::<Result<_, _>>()
                     .map_err(|_| err("bad lamp data: expected x y depreciation"))?;
-                if v.len() != 3 || !(v[1] > 0.0) || v.iter().any(|x| !x.is_finite()) {
+                if v.len() != 3 || v.iter().any(|x| !x.is_finite()) || v[1] <= 0.0 {
                     return Err(err("bad lamp data: expected x y depreciation"));
                 }
                 Lamp {
