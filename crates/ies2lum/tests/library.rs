@@ -145,8 +145,10 @@ fn rtrace_lux(rad: &testkit::Radiance, dir: &Path, rays: &str) -> Vec<f64> {
         .collect()
 }
 
-fn radtrace_lux(rad: &testkit::Radiance, dir: &Path, rays: &str) -> Vec<f64> {
-    let files = render::shading::PatternFiles::with_path(vec![dir.to_path_buf(), rad.lib.clone()]);
+/// The bundled renderer with only the library folder on its path: our own
+/// source.cal, no Radiance.
+fn radtrace_lux(dir: &Path, rays: &str) -> Vec<f64> {
+    let files = render::shading::PatternFiles::with_path(vec![dir.to_path_buf(), bundled_dir()]);
     let s = render::run::load(&[dir.join("scene.rad")], &files).unwrap_or_else(|e| panic!("{e}"));
     let cfg = render::run::Config {
         files: vec![],
@@ -183,7 +185,7 @@ fn every_fixture_lights_a_far_point_by_the_inverse_square_law() {
         };
         let rays = format!("0 0 {} 0 0 1\n", -d);
         let got = rtrace_lux(&rad, dir.path(), &rays)[0];
-        let bundled = radtrace_lux(&rad, dir.path(), &rays)[0];
+        let bundled = radtrace_lux(dir.path(), &rays)[0];
         assert!(
             (got / want - 1.0).abs() < 0.01,
             "{}: rtrace {got} lx, expected {want} lx",
@@ -228,7 +230,7 @@ fn a_placed_fixture_turns_its_light_with_it() {
         "light below a spot aimed sideways: {}",
         got[1]
     );
-    let bundled = radtrace_lux(&rad, dir.path(), rays);
+    let bundled = radtrace_lux(dir.path(), rays);
     assert!(
         (bundled[0] / want - 1.0).abs() < 0.01,
         "radtrace {} lx",

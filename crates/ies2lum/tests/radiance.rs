@@ -2,7 +2,8 @@
 //! symmetry, edition, photometric type B and tilt data, the illuminance
 //! real `rtrace` computes at points around our output must be within 1 %
 //! of what it computes around real `ies2rad`'s output, and the bundled
-//! renderer must agree with both. Then an independent check: far from a
+//! renderer must agree with both, with Radiance's source.cal and with our
+//! own (`libraries/luminaires/source.cal`, so no Radiance is needed). Then an independent check: far from a
 //! small source, E = I(theta) cos(incidence) / d^2 from the table itself.
 
 use std::path::Path;
@@ -176,8 +177,11 @@ fn rtrace(rad: &testkit::Radiance, dir: &Path, scene: &str, points: &[[f64; 6]])
         .collect()
 }
 
-fn radtrace(rad: &testkit::Radiance, dir: &Path, scene: &str, points: &[[f64; 6]]) -> Vec<f64> {
-    let files = render::shading::PatternFiles::with_path(vec![dir.to_path_buf(), rad.lib.clone()]);
+/// The bundled renderer on our output, its library path `dir` then `lib`
+/// (Radiance's library, or our own source.cal and tilt.cal).
+fn radtrace(lib: &Path, dir: &Path, scene: &str, points: &[[f64; 6]]) -> Vec<f64> {
+    let files =
+        render::shading::PatternFiles::with_path(vec![dir.to_path_buf(), lib.to_path_buf()]);
     let s = render::run::load(&[dir.join(scene)], &files).unwrap_or_else(|e| panic!("{e}"));
     let cfg = render::run::Config {
         files: vec![],
@@ -241,16 +245,24 @@ fn illuminance_matches_ies2rad_in_rtrace_and_radtrace() {
         );
         let e_theirs = rtrace(&rad, d, "theirs.rad", &case.points);
         let e_ours = rtrace(&rad, d, "ours.rad", &case.points);
-        let e_bundled = if case.radtrace {
-            radtrace(&rad, d, "ours.rad", &case.points)
+        let (e_bundled, e_alone) = if case.radtrace {
+            (
+                radtrace(&rad.lib, d, "ours.rad", &case.points),
+                radtrace(
+                    &ies2lum::library::bundled_dir(),
+                    d,
+                    "ours.rad",
+                    &case.points,
+                ),
+            )
         } else {
-            e_ours.clone()
+            (e_ours.clone(), e_ours.clone())
         };
         for (i, p) in case.points.iter().enumerate() {
-            let (t, o, b) = (e_theirs[i], e_ours[i], e_bundled[i]);
-            if !close(t, o, 0.01) || !close(t, b, 0.01) {
+            let (t, o, b, a) = (e_theirs[i], e_ours[i], e_bundled[i], e_alone[i]);
+            if !close(t, o, 0.01) || !close(t, b, 0.01) || !close(t, a, 0.01) {
                 report.push(format!(
-                    "{} at {:?}: ies2rad+rtrace {t} lx, ies2lum+rtrace {o} lx, ies2lum+radtrace {b} lx",
+                    "{} at {:?}: ies2rad+rtrace {t} lx, ies2lum+rtrace {o} lx, ies2lum+radtrace {b} lx, with our source.cal {a} lx",
                     case.name, p
                 ));
             }
@@ -295,7 +307,7 @@ fn far_field_illuminance_is_the_inverse_square_law() {
         points.push([x, 0.0, -h, 0.0, 0.0, 1.0]);
     }
     let got = rtrace(&rad, d, "small.rad", &points);
-    let bundled = radtrace(&rad, d, "small.rad", &points);
+    let bundled = radtrace(&rad.lib, d, "small.rad", &points);
     for i in 0..points.len() {
         assert!(
             close(got[i], expect[i], 0.01),
