@@ -661,6 +661,138 @@ mod tests {
         assert!(OutUnits::parse("m1").is_none());
     }
 
+    fn conv(version: &str, dims: &str, vertical: &str) -> Luminaire {
+        let n = vertical.split_whitespace().count();
+        let c = vec!["10"; n].join(" ");
+        let text = format!(
+            "{version}\n[TEST] t\n[MANUFAC] m\nTILT=NONE\n1 -1 1 {n} 1 1 2 {dims}\n1 1 10\n{vertical}\n0\n{c}\n"
+        );
+        let p = Photometry::parse(text.as_bytes(), "t.ies").unwrap();
+        let o = Options {
+            lamp: LampNote::Chosen,
+            name: "x".into(),
+            ..Default::default()
+        };
+        convert(&p, &o).unwrap()
+    }
+
+    /// The surfaces written, by identifier suffix, and the correction.
+    fn surfaces(l: &Luminaire) -> (Vec<&str>, &str) {
+        let ids = l
+            .rad
+            .lines()
+            .filter(|s| s.starts_with("'x_light' "))
+            .map(|s| s.rsplit('\'').nth(1).unwrap())
+            .collect();
+        let corr = l
+            .rad
+            .lines()
+            .find(|s| s.contains(" source.cal "))
+            .unwrap()
+            .split_whitespace()
+            .nth(1)
+            .unwrap();
+        (ids, corr)
+    }
+
+    #[test]
+    fn every_opening_becomes_ies2rad_s_surface() {
+        let down = "0 45 90";
+        let all = "0 45 90 135 180";
+        let v02 = "IESNA:LM-63-2002";
+        let cases: &[(&str, &str, &str, &[&str], &str, bool)] = &[
+            (v02, "0 0 0", down, &["x.s"], "corr", false),
+            (v02, "0.5 0.5 0", down, &["x.d"], "flatcorr", false),
+            (
+                v02,
+                "0.5 0.5 0.2",
+                all,
+                &["x.d", "x.u", "x.1", "x.2", "x.3", "x.4"],
+                "boxcorr",
+                false,
+            ),
+            (v02, "0.5 0.5 0.2", down, &["x.d"], "flatcorr", false),
+            (v02, "-0.3 -0.3 0", down, &["x.d"], "flatcorr", false),
+            (
+                v02,
+                "-0.3 -0.3 0.4",
+                all,
+                &["x.d", "x.u", "x.c"],
+                "cylcorr",
+                false,
+            ),
+            (v02, "-0.2 -0.2 -0.2", all, &["x.s"], "corr", false),
+            (v02, "-0.3 -0.32 0", down, &["x.d"], "flatcorr", true),
+            (
+                v02,
+                "-0.1 1.2 -0.1",
+                all,
+                &["x.d", "x.u", "x.1", "x.2", "x.3", "x.4"],
+                "boxcorr",
+                true,
+            ),
+            (
+                v02,
+                "1.2 -0.1 -0.1",
+                all,
+                &["x.d", "x.u", "x.1", "x.2", "x.3", "x.4"],
+                "boxcorr",
+                true,
+            ),
+            (v02, "-0.3 0 -0.3", down, &["x.d"], "flatcorr", true),
+            (
+                "IES:LM-63-2019",
+                "-0.3 -0.3 0",
+                down,
+                &["x.d"],
+                "flatcorr",
+                false,
+            ),
+            (
+                "IESNA:LM-63-1995",
+                "-0.2 0 -0.2",
+                all,
+                &["x.s"],
+                "corr",
+                false,
+            ),
+            (
+                "IESNA:LM-63-1995",
+                "-0.3 0 0",
+                down,
+                &["x.d"],
+                "flatcorr",
+                false,
+            ),
+            (
+                "IESNA91",
+                "-0.3 0 0.4",
+                all,
+                &["x.d", "x.u", "x.c"],
+                "cylcorr",
+                false,
+            ),
+            ("1986 label", "-0.3 0 0", down, &["x.d"], "flatcorr", false),
+        ];
+        for (v, dims, vert, ids, corr, warned) in cases {
+            let l = conv(v, dims, vert);
+            let (got, c) = surfaces(&l);
+            assert_eq!((&got[..], c), (*ids, *corr), "{v} {dims}: {}", l.rad);
+            assert_eq!(
+                l.warnings.is_empty(),
+                !warned,
+                "{v} {dims}: {:?}",
+                l.warnings
+            );
+        }
+        // the box's real arguments are multiplier, length (x), width (y), height
+        let l = conv(v02, "0.5 1.5 0.2", all);
+        assert!(l.rad.contains("\n0\n4 1 1.5 0.5 0.2\n"), "{}", l.rad);
+        // a flat source's single argument is multiplier / area
+        let l = conv(v02, "0.5 0.4 0", down);
+        assert!(l.rad.contains("\n0\n1 5\n"), "{}", l.rad);
+    }
+
     #[test]
     fn data_file_layout() {
         let d = data_file(&[&[0.0, 45.0, 90.0], &[0.0]], [1.0, 2.0, 3.0].into_iter());
