@@ -700,7 +700,10 @@ mod tests {
         let down = "0 45 90";
         let all = "0 45 90 135 180";
         let v02 = "IESNA:LM-63-2002";
-        let cases: &[(&str, &str, &str, &[&str], &str, bool)] = &[
+        // edition, width length height, vertical angles, surfaces,
+        // correction function, whether ies2rad warns of a substitute
+        type Case<'a> = (&'a str, &'a str, &'a str, &'a [&'a str], &'a str, bool);
+        let cases: &[Case] = &[
             (v02, "0 0 0", down, &["x.s"], "corr", false),
             (v02, "0.5 0.5 0", down, &["x.d"], "flatcorr", false),
             (
