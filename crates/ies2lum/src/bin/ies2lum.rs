@@ -30,7 +30,10 @@ use std::path::{Path, PathBuf};
   ies2lum -t default downlight.ies            # downlight.rad, downlight.dat
   ies2lum -dm/1000 -o lum/spot spot.ies       # millimetre scene: lum/spot.rad
   ies2lum -m 0.8 -c 1 0.9 0.8 -s panel.ies | oconv - room.rad > room.oct
-  ies2lum --json downlight.ies | jq .lumens"
+  ies2lum --json downlight.ies | jq .lumens
+  ies2lum --list                              # the luminaire library
+  ies2lum --define globe-60w >> room.mog      # then: instance lum.globe-60w ...
+  ies2lum --fixture spot-narrow -o spot       # spot.rad, lum.spot-narrow.dat"
 )]
 struct Args {
     /// IES LM-63 file; `-` or none reads standard input (then -o is needed).
@@ -67,6 +70,23 @@ struct Args {
     /// Treat warnings (missing keywords, replaced shapes) as errors.
     #[arg(long)]
     strict: bool,
+    /// List the luminaire library: name, kind, lumens, description.
+    #[arg(long, conflicts_with_all = ["file", "json", "fixture", "define", "eagle"])]
+    list: bool,
+    /// Write library fixture NAME (at its origin, shining down) as
+    /// ROOT.rad with its data files, instead of converting a FILE.
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["file", "json", "define", "eagle"])]
+    fixture: Option<String>,
+    /// Print the MOG `define lum.NAME` block that places fixture NAME in a
+    /// model (then `instance lum.NAME m00 ... m23`).
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["file", "json", "eagle"])]
+    define: Option<String>,
+    /// Print the EAGLE `SUBMODEL lum.NAME` block of fixture NAME.
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["file", "json"])]
+    eagle: Option<String>,
+    /// The luminaire library folder (holding index.toml).
+    #[arg(long, value_name = "DIR")]
+    library: Option<PathBuf>,
 }
 
 const PROG: &str = "ies2lum";
@@ -142,7 +162,62 @@ fn choose_lamp(
     }
 }
 
+/// The library commands: --list, --define, --eagle, --fixture.
+fn library(a: &Args) -> Result<bool, Failure> {
+    if !a.list && a.fixture.is_none() && a.define.is_none() && a.eagle.is_none() {
+        return Ok(false);
+    }
+    let dir = a
+        .library
+        .clone()
+        .unwrap_or_else(ies2lum::library::bundled_dir);
+    let lib = ies2lum::library::Library::open(&dir).map_err(|e| input_error(e.to_string()))?;
+    let fail = |e: ies2lum::library::LibError| input_error(e.to_string());
+    let mut out = cliutil::Output::create(None)?;
+    if a.list {
+        for e in lib.entries() {
+            let kind = match e.kind {
+                ies2lum::library::Kind::Globe { .. } => "globe",
+                ies2lum::library::Kind::Ies { .. } => "ies",
+            };
+            writeln!(
+                out,
+                "lum.{:<20} {kind:<5} {:>6} lm  {}",
+                e.name, e.lumens, e.description
+            )?;
+        }
+    } else if let Some(n) = &a.define {
+        out.write_all(lib.mog_define(n).map_err(fail)?.as_bytes())?;
+    } else if let Some(n) = &a.eagle {
+        out.write_all(lib.eagle_submodel(n).map_err(fail)?.as_bytes())?;
+    } else if let Some(n) = &a.fixture {
+        let fx = lib.fixture(n).map_err(fail)?;
+        let root = a
+            .output
+            .clone()
+            .unwrap_or_else(|| n.trim_start_matches("lum.").to_string());
+        let dir = Path::new(&root)
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_default();
+        for (f, text) in &fx.data_files {
+            write_file(&dir.join(f), text)?;
+        }
+        let rad = format!("{}\n{}", cliutil::provenance_line(PROG), fx.rad);
+        if a.stdout {
+            out.write_all(rad.as_bytes())?;
+        } else {
+            write_file(Path::new(&format!("{root}.rad")), &rad)?;
+        }
+    }
+    out.finish()?;
+    Ok(true)
+}
+
 fn run(a: &Args) -> Result<(), Failure> {
+    if library(a)? {
+        return Ok(());
+    }
     if !(a.multiplier.is_finite() && a.multiplier > 0.0) {
         return Err(usage_error(format!(
             "-m {}: expected a positive multiplier",
