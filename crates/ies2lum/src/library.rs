@@ -226,7 +226,12 @@ fn parse_index(text: &str, file: &str) -> Result<Vec<Entry>, LibError> {
             ]
             .contains(&k.as_str())
             {
-                return Err(err(*kl, *c, format!("[{name}]: unknown key '{k}'")));
+                // point at the key, not its value
+                let kc = text
+                    .lines()
+                    .nth(*kl)
+                    .map_or(0, |l| l.len() - l.trim_start().len());
+                return Err(err(*kl, kc, format!("[{name}]: unknown key '{k}'")));
             }
         }
         let string = |k: &'static str| -> Result<String, LibError> {
@@ -687,7 +692,18 @@ mod tests {
     #[test]
     fn index_errors_are_located() {
         let e = parse_index("[a]\nkind = \"globe\"\nbogus = 1\n", "i.toml").unwrap_err();
-        assert_eq!(e.to_string(), "i.toml:3:9: [a]: unknown key 'bogus'");
+        assert_eq!(e.to_string(), "i.toml:3:1: [a]: unknown key 'bogus'");
+        let e = parse_index("[a]\nkind = \"lamp\"\n", "i.toml").unwrap_err();
+        assert!(
+            e.to_string().starts_with("i.toml:1:1: [a] kind 'lamp'"),
+            "{e}"
+        );
+        let e = parse_index("[a]\n  lumens = -3\n", "i.toml").unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("i.toml:1:1: [a]: missing key 'kind'"),
+            "{e}"
+        );
         let e = parse_index("kind = 1\n", "i.toml").unwrap_err();
         assert!(e.to_string().starts_with("i.toml:1:1: expected a '[name]'"));
         assert_eq!(distance("globe-60", "globe-60w"), 1);
