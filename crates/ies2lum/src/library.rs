@@ -214,7 +214,7 @@ fn parse_index(text: &str, file: &str) -> Result<Vec<Entry>, LibError> {
     let mut out = Vec::new();
     for (name, line, keys) in tables {
         let get = |k: &str| keys.iter().find(|(kk, _, _, _)| kk == k);
-        for (k, _, kl, c) in &keys {
+        for (k, _, kl, _) in &keys {
             if ![
                 "kind",
                 "description",
