@@ -213,6 +213,8 @@ fn illuminance_matches_ies2rad_in_rtrace_and_radtrace() {
         return;
     };
     let mut report = Vec::new();
+    // largest relative differences seen, for docs/benchmarks.md
+    let (mut worst_rtrace, mut worst_radtrace, mut points) = (0.0f64, 0.0f64, 0);
     for case in cases() {
         let dir = tempfile::tempdir().unwrap();
         let d = dir.path();
@@ -260,6 +262,15 @@ fn illuminance_matches_ies2rad_in_rtrace_and_radtrace() {
         };
         for (i, p) in case.points.iter().enumerate() {
             let (t, o, b, a) = (e_theirs[i], e_ours[i], e_bundled[i], e_alone[i]);
+            points += 1;
+            if t > 1e-3 {
+                worst_rtrace = worst_rtrace.max((o / t - 1.0).abs());
+                if case.radtrace {
+                    worst_radtrace = worst_radtrace
+                        .max((b / t - 1.0).abs())
+                        .max((a / t - 1.0).abs());
+                }
+            }
             if !close(t, o, 0.01) || !close(t, b, 0.01) || !close(t, a, 0.01) {
                 report.push(format!(
                     "{} at {:?}: ies2rad+rtrace {t} lx, ies2lum+rtrace {o} lx, ies2lum+radtrace {b} lx, with our source.cal {a} lx",
@@ -273,6 +284,9 @@ fn illuminance_matches_ies2rad_in_rtrace_and_radtrace() {
             case.name
         );
     }
+    eprintln!(
+        "{points} sensor points: ies2lum vs ies2rad in rtrace within {worst_rtrace:.2e}; radtrace within {worst_radtrace:.2e} where compared"
+    );
     assert!(report.is_empty(), "{}", report.join("\n"));
 }
 
