@@ -18,10 +18,11 @@ struct Case {
     args: &'static [&'static str],
     /// whether the bundled renderer is checked too. Not for spheres,
     /// boxes with luminous sides and cylinders: there radtrace differs
-    /// from rtrace by 1 to 50 % on the same scene (it samples a `cylinder`
-    /// as a light source, which rtrace does not; and its sphere and box
-    /// sampling differ near steep gradients). Those differences are the
-    /// renderer's, not the luminaire's: rtrace agrees with ies2rad's output.
+    /// from rtrace by 1 to 50 % on the same scene (rtrace samples a
+    /// cylinder source as a strip through its axis, and warns that this
+    /// one's aspect is too small; sphere and box sampling differ near steep
+    /// gradients). Those differences are the renderers', not the
+    /// luminaire's: in rtrace our output agrees with ies2rad's.
     radtrace: bool,
 }
 
