@@ -468,16 +468,42 @@ impl Library {
     /// arguments, so the light turns with the fixture. This is what a
     /// model-conversion step writes for `instance lum.NAME ...`.
     pub fn place(&self, name: &str, id: &str, m: &[f64; 12]) -> Result<String, LibError> {
+        self.place_in_units(name, id, m, 1.0)
+    }
+
+    /// [`Library::place`] for a scene in another length unit:
+    /// `per_metre` output units per metre (1000 for millimetres), the
+    /// translation of `m` in output units. The fixture's surfaces are
+    /// scaled to the unit and its light is left as it is: Radiance's
+    /// illuminance does not depend on the unit as long as the surfaces
+    /// and the distances share it (ies2rad's `-d` does the same).
+    pub fn place_in_units(
+        &self,
+        name: &str,
+        id: &str,
+        m: &[f64; 12],
+        per_metre: f64,
+    ) -> Result<String, LibError> {
         let e = self.entry(name)?;
+        if !(per_metre.is_finite() && per_metre > 0.0) {
+            return Err(LibError::NotRigid {
+                name: e.name.clone(),
+                why: "has a unit scale that is not a positive number",
+            });
+        }
         let fx = self.fixture(name)?;
-        let xf = transform_args(m, &e.name)?;
+        let mut xf = transform_args(m, &e.name)?;
+        if per_metre != 1.0 {
+            xf.splice(0..0, ["-s".to_string(), num(per_metre)]);
+        }
         let prims = radscene::parse_str(&fx.rad, &format!("lum.{}", e.name))
             .map_err(|x| LibError::Convert(x.to_string()))?;
         let r = |i: usize, j: usize| m[i * 4 + j];
+        let k = per_metre;
         let point = |p: &[f64]| -> [f64; 3] {
             let mut o = [0.0; 3];
             for (i, v) in o.iter_mut().enumerate() {
-                *v = r(i, 0) * p[0] + r(i, 1) * p[1] + r(i, 2) * p[2] + m[i * 4 + 3];
+                *v = k * (r(i, 0) * p[0] + r(i, 1) * p[1] + r(i, 2) * p[2]) + m[i * 4 + 3];
             }
             o
         };
@@ -512,17 +538,23 @@ impl Library {
                 "sphere" => {
                     let c = point(&rargs[0..3]);
                     rargs[0..3].copy_from_slice(&c);
+                    rargs[3] *= k;
                 }
                 "ring" => {
                     let c = point(&rargs[0..3]);
                     let n = dir(&rargs[3..6]);
                     rargs[0..3].copy_from_slice(&c);
                     rargs[3..6].copy_from_slice(&n);
+                    rargs[6] *= k;
+                    rargs[7] *= k;
                 }
                 "cylinder" | "cone" | "tube" | "cup" => {
                     let (a, b) = (point(&rargs[0..3]), point(&rargs[3..6]));
                     rargs[0..3].copy_from_slice(&a);
                     rargs[3..6].copy_from_slice(&b);
+                    for x in &mut rargs[6..] {
+                        *x *= k;
+                    }
                 }
                 t if t.ends_with("func") || t.ends_with("data") || t.ends_with("pict") => {
                     sargs.extend(xf.iter().cloned());

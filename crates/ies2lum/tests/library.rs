@@ -237,3 +237,48 @@ fn a_placed_fixture_turns_its_light_with_it() {
         bundled[0]
     );
 }
+
+#[test]
+fn a_millimetre_scene_gets_the_same_lux() {
+    let Some(rad) = testkit::radiance() else {
+        return;
+    };
+    let l = lib();
+    for name in ["globe-100w", "batwing-linear"] {
+        let mut got = Vec::new();
+        for k in [1.0, 1000.0] {
+            let m = [
+                1.0,
+                0.0,
+                0.0,
+                0.3 * k,
+                0.0,
+                1.0,
+                0.0,
+                0.2 * k,
+                0.0,
+                0.0,
+                1.0,
+                2.5 * k,
+            ];
+            let placed = l.place_in_units(name, "f", &m, k).unwrap();
+            let dir = tempfile::tempdir().unwrap();
+            write_fixture(dir.path(), &l, name, &placed);
+            let rays = format!(
+                "{} {} 0 0 0 1\n{} 0 {} 0 0 1\n",
+                1.5 * k,
+                -0.5 * k,
+                -2.0 * k,
+                0.4 * k
+            );
+            got.push(rtrace_lux(&rad, dir.path(), &rays));
+        }
+        for (a, b) in got[0].iter().zip(&got[1]) {
+            assert!(
+                (a / b - 1.0).abs() < 1e-4,
+                "{name}: {a} lx in metres, {b} lx in millimetres"
+            );
+        }
+        assert!(got[0][0] > 1.0);
+    }
+}
