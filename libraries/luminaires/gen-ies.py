@@ -16,10 +16,11 @@ def wrap(values, per_line=10):
     vs = [fmt(v) for v in values]
     return "\n".join(" ".join(vs[i:i + per_line]) for i in range(0, len(vs), per_line))
 
-def write(name, header, labels, lamps, dims, vertical, horizontal, candela, watts, units=2):
-    lines = [header] + labels + ["TILT=NONE"]
-    lines.append("%d -1 1 %d %d 1 %d %s" % (lamps, len(vertical), len(horizontal), units, dims))
-    lines.append("1 1 %s" % fmt(watts))
+def write(name, header, labels, lamps, dims, vertical, horizontal, candela, watts, units=2,
+          lumens=-1, field12=1):
+    lines = ([header] if header else []) + labels + ["TILT=NONE"]
+    lines.append("%d %s 1 %d %d 1 %d %s" % (lamps, fmt(lumens), len(vertical), len(horizontal), units, dims))
+    lines.append("1 %s %s" % (fmt(field12), fmt(watts)))
     lines.append(wrap(vertical))
     lines.append(wrap(horizontal))
     for row in candela:
@@ -67,3 +68,24 @@ write("spot-narrow.ies", "IES:LM-63-2019",
        "[LUMCAT] spot-narrow",
        "[LUMINAIRE] narrow spot, 80 mm aperture"],
       1, "-0.08 -0.08 0", v, [0.0], [[i0 * math.cos(math.radians(t)) ** n for t in v]], 10)
+
+# uplight-cosine (LM-63-1986, no version line): a 300 x 300 mm upward opal
+# dish, I = I0 cos(180 - theta) above the horizontal; flux pi I0 = 2000 lm
+i0 = 2000 / math.pi
+v = [90.0 + 5.0 * k for k in range(19)]
+write("uplight-cosine.ies", None,
+      ["SEEING-THE-LIGHT LIBRARY (NO MAKER) UPLIGHT-COSINE",
+       "ANALYTIC: I = I0 COS(180 - THETA), I0 = 2000/PI CD, 300 X 300 MM UPWARD DISH"],
+      1, "0.3 0.3 0", v, [0.0], [[i0 * max(0.0, -math.cos(math.radians(t))) for t in v]], 30)
+
+# flood-cos2 (LM-63-1991): a 200 mm circular flood, I = I0 cos^2(theta);
+# flux 2 pi I0 / 3 = 1500 lm. Relative photometry: one 1500 lm lamp.
+i0 = 1500 * 3 / (2 * math.pi)
+v = [2.5 * k for k in range(37)]
+write("flood-cos2.ies", "IESNA91",
+      ["[TEST] analytic: I = I0 cos^2(theta), I0 = 2250/pi cd",
+       "[MANUFAC] seeing-the-light library (no maker)",
+       "[LUMCAT] flood-cos2",
+       "[LUMINAIRE] wide flood, 200 mm aperture"],
+      1, "-0.2 0 0", v, [0.0], [[i0 * math.cos(math.radians(t)) ** 2 for t in v]], 20,
+      lumens=1500)

@@ -25,7 +25,9 @@ fn index_lists_globes_and_ies_fixtures() {
             "globe-100w",
             "downlight-cosine",
             "batwing-linear",
-            "spot-narrow"
+            "spot-narrow",
+            "uplight-cosine",
+            "flood-cos2"
         ]
     );
 }
@@ -178,12 +180,22 @@ fn every_fixture_lights_a_far_point_by_the_inverse_square_law() {
         let placed = l.place(&e.name, "f1", &identity).unwrap();
         write_fixture(dir.path(), &l, &e.name, &placed);
         let d = 5.0;
-        let want = match l.photometry(e).unwrap() {
+        // on the beam axis: below, or above an uplight
+        let (want, rays) = match l.photometry(e).unwrap() {
             // a uniform globe: I = lumens / 4 pi in every direction
-            None => e.lumens / (4.0 * std::f64::consts::PI) / (d * d),
-            Some(p) => p.candela[0][0] * p.candela_factor() / (d * d),
+            None => (
+                e.lumens / (4.0 * std::f64::consts::PI) / (d * d),
+                format!("0 0 {} 0 0 1\n", -d),
+            ),
+            Some(p) if lm63::totals(&p).axis == lm63::Axis::Up => (
+                p.candela[0][p.vertical.len() - 1] * p.candela_factor() / (d * d),
+                format!("0 0 {d} 0 0 -1\n"),
+            ),
+            Some(p) => (
+                p.candela[0][0] * p.candela_factor() / (d * d),
+                format!("0 0 {} 0 0 1\n", -d),
+            ),
         };
-        let rays = format!("0 0 {} 0 0 1\n", -d);
         let got = rtrace_lux(&rad, dir.path(), &rays)[0];
         let bundled = radtrace_lux(dir.path(), &rays)[0];
         assert!(
