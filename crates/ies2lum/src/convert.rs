@@ -78,6 +78,9 @@ pub struct Options {
     /// The luminaire's root name as the files refer to each other: the
     /// data file is `NAME.dat` and identifiers start with its base name.
     pub name: String,
+    /// `-i`: model the luminaire as an `illum` sphere of this radius (in
+    /// output units) around it, instead of the opening's `light` surfaces.
+    pub illum_radius: Option<f64>,
     /// The root name of the tilt data file, when the tilt data came from a
     /// `TILT=<file>` (ies2rad names it after that file).
     pub tilt_name: Option<String>,
@@ -92,6 +95,7 @@ impl Default for Options {
             units: OutUnits::metres(),
             name: "luminaire".into(),
             tilt_name: None,
+            illum_radius: None,
         }
     }
 }
@@ -133,6 +137,8 @@ pub enum ConvertError {
     Shape(lm63::Error),
     /// Tilt data in another file that was not read.
     Tilt(lm63::Error),
+    /// An illum sphere smaller than ies2rad's smallest source.
+    IllumTooSmall(f64),
 }
 
 impl std::fmt::Display for ConvertError {
@@ -147,6 +153,10 @@ impl std::fmt::Display for ConvertError {
                 "{l}: only one vertical angle: expected at least 2 to interpolate between"
             ),
             ConvertError::Shape(e) | ConvertError::Tilt(e) => e.fmt(f),
+            ConvertError::IllumTooSmall(r) => write!(
+                f,
+                "-i {r}: illum sphere radius below 0.0005 m: expected a larger radius"
+            ),
         }
     }
 }
@@ -440,7 +450,13 @@ pub fn convert(p: &Photometry, o: &Options) -> Result<Luminaire, ConvertError> {
         }
         None => "void".to_string(),
     };
-    let src = source_of(p)?;
+    let src = match o.illum_radius {
+        Some(r) if r / o.units.per_metre < 0.5 * MINDIM || r.is_nan() => {
+            return Err(ConvertError::IllumTooSmall(r))
+        }
+        Some(r) => sphere(2.0 * r / o.units.per_metre, None),
+        None => source_of(p)?,
+    };
     if let Some(w) = src.warn {
         warnings.push(w.to_string());
     }
@@ -560,7 +576,12 @@ pub fn convert(p: &Photometry, o: &Options) -> Result<Luminaire, ConvertError> {
     let c = o.colour;
     let _ = writeln!(
         rad,
-        "\n'{id}' light '{light}'\n0\n0\n3 {} {} {}",
+        "\n'{id}' {} '{light}'\n0\n0\n3 {} {} {}",
+        if o.illum_radius.is_some() {
+            "illum"
+        } else {
+            "light"
+        },
         num(c[0]),
         num(c[1]),
         num(c[2])

@@ -122,6 +122,13 @@ fn cases() -> Vec<Case> {
             args: &[],
         },
         Case {
+            name: "illum-sphere-2002",
+            ies: "IESNA:LM-63-2002\n[TEST] t\n[MANUFAC] m\nTILT=NONE\n1 -1 1 5 3 1 2 0.3 0.3 0.0\n1 1 40\n0 22.5 45 67.5 90\n0 45 90\n800 700 500 200 0\n800 650 420 150 0\n800 600 400 100 0\n",
+            points: below(-2.0),
+            radtrace: false,
+            args: &["-t", "default", "-i", "0.2"],
+        },
+        Case {
             name: "lamp-option-2002",
             ies: "IESNA:LM-63-2002\n[TEST] t\n[MANUFAC] m\nTILT=NONE\n1 1000 1 5 1 1 2 0.3 0.3 0.0\n1.0 1.0 100\n0 22.5 45 67.5 90\n0\n800 700 500 200 0\n",
             points: below(-2.0),

@@ -64,6 +64,10 @@ struct Args {
     /// optionally /N for units of 1/N: -dm/1000 is millimetres.
     #[arg(short = 'd', value_name = "UNITS", default_value = "m")]
     units: String,
+    /// Model the luminaire as an illum sphere of radius R (output units)
+    /// around it, for a visible fixture model placed inside.
+    #[arg(short = 'i', value_name = "R")]
+    illum: Option<f64>,
     /// Print the photometric totals as JSON; write no files.
     #[arg(long)]
     json: bool,
@@ -315,6 +319,7 @@ fn run(a: &Args) -> Result<(), Failure> {
         units,
         name: root.clone(),
         tilt_name,
+        illum_radius: a.illum,
     };
     let lum = convert(&p, &opts).map_err(|e| input_error(e.to_string()))?;
     for w in &lum.warnings {
