@@ -31,13 +31,15 @@ use std::path::{Path, PathBuf};
   ies2lum -dm/1000 -o lum/spot spot.ies       # millimetre scene: lum/spot.rad
   ies2lum -m 0.8 -c 1 0.9 0.8 -s panel.ies | oconv - room.rad > room.oct
   ies2lum --json downlight.ies | jq .lumens
+  ies2lum --json catalogue/*.ies > totals.jsonl   # one JSON object a line
   ies2lum --list                              # the luminaire library
   ies2lum --define globe-60w >> room.mog      # then: instance lum.globe-60w ...
   ies2lum --fixture spot-narrow -o spot       # spot.rad, lum.spot-narrow.dat"
 )]
 struct Args {
-    /// IES LM-63 file; `-` or none reads standard input (then -o is needed).
-    file: Option<PathBuf>,
+    /// IES LM-63 files, each converted to its own ROOT (its name without
+    /// the extension); `-` or none reads standard input (then -o is needed).
+    files: Vec<PathBuf>,
     /// Root name of the output files (ROOT.rad, ROOT.dat, ROOT%.dat).
     #[arg(short = 'o', value_name = "ROOT")]
     output: Option<String>,
@@ -75,18 +77,18 @@ struct Args {
     #[arg(long)]
     strict: bool,
     /// List the luminaire library: name, kind, lumens, description.
-    #[arg(long, conflicts_with_all = ["file", "json", "fixture", "define", "eagle"])]
+    #[arg(long, conflicts_with_all = ["files", "json", "fixture", "define", "eagle"])]
     list: bool,
     /// Write library fixture NAME (at its origin, shining down) as
     /// ROOT.rad with its data files, instead of converting a FILE.
-    #[arg(long, value_name = "NAME", conflicts_with_all = ["file", "json", "define", "eagle"])]
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["files", "json", "define", "eagle"])]
     fixture: Option<String>,
     /// Print the MOG `define lum.NAME` block that places fixture NAME in a
     /// model (then `instance lum.NAME m00 ... m23`).
-    #[arg(long, value_name = "NAME", conflicts_with_all = ["file", "json", "eagle"])]
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["files", "json", "eagle"])]
     define: Option<String>,
     /// Print the EAGLE `SUBMODEL lum.NAME` block of fixture NAME.
-    #[arg(long, value_name = "NAME", conflicts_with_all = ["file", "json"])]
+    #[arg(long, value_name = "NAME", conflicts_with_all = ["files", "json"])]
     eagle: Option<String>,
     /// The luminaire library folder (holding index.toml).
     #[arg(long, value_name = "DIR")]
@@ -244,9 +246,30 @@ fn run(a: &Args) -> Result<(), Failure> {
         }
         None => [1.0, 1.0, 1.0],
     };
-    let name = cliutil::input_name(a.file.as_deref());
+    if a.files.len() > 1 && (a.output.is_some() || a.stdout) {
+        return Err(usage_error(
+            "-o and -s take a single input file: expected one FILE, or no -o and -s",
+        ));
+    }
+    if a.files.is_empty() {
+        return convert_one(a, None, &units, colour);
+    }
+    for f in &a.files {
+        convert_one(a, Some(f), &units, colour)?;
+    }
+    Ok(())
+}
+
+/// Converts (or reports on) one input file.
+fn convert_one(
+    a: &Args,
+    file: Option<&Path>,
+    units: &OutUnits,
+    colour: [f64; 3],
+) -> Result<(), Failure> {
+    let name = cliutil::input_name(file);
     let mut bytes = Vec::new();
-    match a.file.as_deref() {
+    match file {
         Some(p) if p.as_os_str() != "-" => {
             bytes =
                 std::fs::read(p).map_err(|e| input_error(format!("{name}: cannot open: {e}")))?
@@ -263,7 +286,7 @@ fn run(a: &Args) -> Result<(), Failure> {
             &w.to_string(),
         )?;
     }
-    let dir = match a.file.as_deref() {
+    let dir = match file {
         Some(f) if f.as_os_str() != "-" => f.parent().map(Path::to_path_buf).unwrap_or_default(),
         _ => PathBuf::new(),
     };
@@ -293,7 +316,7 @@ fn run(a: &Args) -> Result<(), Failure> {
         warnings.summarize();
         return out.finish();
     }
-    let root = match (&a.output, a.file.as_deref()) {
+    let root = match (&a.output, file) {
         (Some(o), _) => o.clone(),
         (None, Some(f)) if f.as_os_str() != "-" => f
             .file_stem()
@@ -316,7 +339,7 @@ fn run(a: &Args) -> Result<(), Failure> {
         multiplier: a.multiplier,
         colour,
         lamp,
-        units,
+        units: units.clone(),
         name: root.clone(),
         tilt_name,
         illum_radius: a.illum,
