@@ -599,6 +599,22 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
                 )?,
             };
             let st = report::stats(&lux);
+            // The physical bound of the sky: without electric light no work
+            // plane's mean reads more than the sun's extraterrestrial
+            // horizontal illuminance (a reading above it is a units error).
+            if let (Some(st), Some(e)) = (&st, &daylight) {
+                let mats = fs::read_to_string(dir.join(&materials_file)).unwrap_or_default();
+                let bound = e.light.extraterrestrial_horizontal;
+                if !stages::emits_light(&mats) && st.mean > bound {
+                    return Err(RunError::Stage(StageError {
+                        stage: "report",
+                        message: format!(
+                            "mean work-plane illuminance {:.0} lux exceeds the sky's physical bound {:.0} lux (extraterrestrial horizontal illuminance): the sky or the materials are in the wrong units",
+                            st.mean, bound
+                        ),
+                    }));
+                }
+            }
             // The physical bound: no work plane gets more than the open
             // sky gives a horizontal plane outdoors, nor more than the
             // extraterrestrial illuminance, unless electric light adds.
@@ -687,7 +703,7 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
                     e.irradiance.direct_horizontal,
                     e.irradiance.diffuse_horizontal,
                 ),
-                global_lux: None,
+                global_lux: Some(e.light.global_horizontal()),
             });
             let r = Report {
                 name: name.clone(),

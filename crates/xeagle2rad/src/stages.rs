@@ -231,7 +231,7 @@ pub fn overcast_sky(diffuse_horizontal: f64) -> String {
         exact_norm: true,
     });
     let mut out = String::from("# CIE overcast sky for the daylight factor\n");
-    genrad::sky::write_sky(&s, None, true, &mut out);
+    genrad::sky::write_sky(&s, None, true, &mut out, "Radiance visible W/m2 (lux / 179)");
     out
 }
 
@@ -363,6 +363,15 @@ pub fn defined_materials(text: &str) -> BTreeSet<String> {
     radscene::parse_str(text, "materials")
         .map(|prims| prims.into_iter().map(|p| p.ident).collect())
         .unwrap_or_default()
+}
+
+/// Whether material definitions hold electric light (light, glow,
+/// spotlight or illum modifiers); without it, no work plane may read more
+/// than the sky's physical bound.
+pub fn emits_light(text: &str) -> bool {
+    radscene::parse_str(text, "materials")
+        .map(|prims| prims.iter().any(|p| matches!(p.ptype.as_str(), "light" | "glow" | "spotlight" | "illum")))
+        .unwrap_or(false)
 }
 
 /// Checks what a material file defines, with the location of a bad line.
