@@ -1354,24 +1354,26 @@ mod tests {
 
     #[test]
     fn written_file_reads_back_to_the_same_options() {
-        let mut o = Options::default();
-        o.model = Some("reception \"v2\".asc".into());
-        o.name = Some("recept-rad".into());
-        o.materials = vec!["../materials.rad".into(), "mine.rad".into()];
-        o.sky = SkyKind::Perez;
-        o.sun = false;
-        o.use_today = false;
-        o.month = 6;
-        o.day = 4;
-        o.hour = 11;
-        o.turbidity = -4.5;
-        o.quality = Level::Medium;
-        o.detail = Level::Medium;
-        o.indirect = 1;
-        o.xres = 1032;
-        o.yres = 689;
-        o.bbox = Some(([-0.23, -0.03, 0.0], [10.0, 8.03, 4.2]));
-        o.background = Background::SkyMap("overcast".into());
+        let mut o = Options {
+            model: Some("reception \"v2\".asc".into()),
+            name: Some("recept-rad".into()),
+            materials: vec!["../materials.rad".into(), "mine.rad".into()],
+            sky: SkyKind::Perez,
+            sun: false,
+            use_today: false,
+            month: 6,
+            day: 4,
+            hour: 11,
+            turbidity: -4.5,
+            quality: Level::Medium,
+            detail: Level::Medium,
+            indirect: 1,
+            xres: 1032,
+            yres: 689,
+            bbox: Some(([-0.23, -0.03, 0.0], [10.0, 8.03, 4.2])),
+            background: Background::SkyMap("overcast".into()),
+            ..Options::default()
+        };
         o.views.push(View {
             name: "desk".into(),
             lens: Lens::Pers,

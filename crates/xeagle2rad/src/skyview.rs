@@ -90,7 +90,8 @@ pub fn fisheye_png(o: &Options, size: u32) -> Result<(Vec<u8>, f64, f64), StageE
         let v = lum[k];
         *px = if v.is_nan() {
             image::Rgba([0, 0, 0, 0])
-        } else if !(v > 0.0) || !(hi > lo) {
+        } else if v <= 0.0 || hi <= lo {
+            // A black sky (sun down) or one luminance everywhere.
             let c = ramp(if v > 0.0 { 1.0 } else { 0.0 });
             image::Rgba([c[0], c[1], c[2], 255])
         } else {

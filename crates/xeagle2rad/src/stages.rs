@@ -231,7 +231,13 @@ pub fn overcast_sky(diffuse_horizontal: f64) -> String {
         exact_norm: true,
     });
     let mut out = String::from("# CIE overcast sky for the daylight factor\n");
-    genrad::sky::write_sky(&s, None, true, &mut out, "Radiance visible W/m2 (lux / 179)");
+    genrad::sky::write_sky(
+        &s,
+        None,
+        true,
+        &mut out,
+        "Radiance visible W/m2 (lux / 179)",
+    );
     out
 }
 
@@ -370,7 +376,11 @@ pub fn defined_materials(text: &str) -> BTreeSet<String> {
 /// than the sky's physical bound.
 pub fn emits_light(text: &str) -> bool {
     radscene::parse_str(text, "materials")
-        .map(|prims| prims.iter().any(|p| matches!(p.ptype.as_str(), "light" | "glow" | "spotlight" | "illum")))
+        .map(|prims| {
+            prims
+                .iter()
+                .any(|p| matches!(p.ptype.as_str(), "light" | "glow" | "spotlight" | "illum"))
+        })
         .unwrap_or(false)
 }
 
