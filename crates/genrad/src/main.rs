@@ -52,8 +52,9 @@ const EXAMPLES: &str = "EXAMPLES:
 /// --emit writes the sky description itself (our ports of gensky and
 /// gendaylit; it needs libraries/skybright.cal or perezlum.cal on RAYPATH),
 /// with a comment giving its horizontal diffuse integrated over the
-/// hemisphere against the value asked for. --plot colours: computed direct
-/// red, diffuse blue; measured direct dark red, diffuse dark blue squares.
+/// hemisphere against the value asked for. --plot draws twelve monthly
+/// panels (SVG when the name ends in .svg, else PNG) with a legend, W/m2 and
+/// clock-hour axes, and with --measured each month's bias and RMS.
 ///
 /// At the extremes: with the sun at or below the horizon (night, polar
 /// night) direct and diffuse are 0, with a warning; the gensky line then
@@ -139,8 +140,8 @@ struct Args {
     /// With --table: a measured CSV to plot against or validate with
     #[arg(long, value_name = "CSV", requires = "table")]
     measured: Option<PathBuf>,
-    /// With --table: draw the table (and the measured CSV) to a PNG
-    #[arg(long, value_name = "FILE.png", requires = "table")]
+    /// With --table: draw the table (and the measured CSV) to FILE: SVG if it ends in .svg, else PNG
+    #[arg(long, value_name = "FILE", requires = "table")]
     plot: Option<PathBuf>,
     /// With --table and --measured: print bias and RMS month by month (markdown)
     #[arg(long, requires = "measured")]
@@ -281,7 +282,15 @@ fn run(args: Args) -> Result<(), Failure> {
             None => None,
         };
         if let Some(p) = &args.plot {
-            let bytes = genrad::plot::png(&rows, measured.as_deref()).map_err(input_error)?;
+            let info = genrad::plot::PlotInfo {
+                site,
+                turbidity,
+                averaging,
+                measured_name: args.measured.as_ref().map(|m| m.display().to_string()),
+            };
+            let format = genrad::plot::Format::from_path(p);
+            let bytes = genrad::plot::render(&rows, measured.as_deref(), &info, format)
+                .map_err(input_error)?;
             let mut f = Output::create(Some(p))?;
             f.write_all(&bytes)?;
             f.finish()?;
