@@ -29,6 +29,22 @@ impl Grid {
         self.values[j * self.xs.len() + i]
     }
 
+    /// Leaves out the sensors that see no light at all (0 lux): on a grid
+    /// laid over a model's bounding box they stand inside furniture or
+    /// walls (as `examples/Makefile` counts them), and a contour bent down
+    /// to them would draw a gradient that is not there. Returns how many
+    /// were left out.
+    pub fn drop_dark(&mut self) -> usize {
+        let mut n = 0;
+        for v in &mut self.values {
+            if *v == Some(0.0) {
+                *v = None;
+                n += 1;
+            }
+        }
+        n
+    }
+
     /// Every value present.
     pub fn present(&self) -> impl Iterator<Item = f64> + '_ {
         self.values.iter().flatten().copied()
@@ -238,6 +254,9 @@ mod tests {
         assert_eq!(g.at(2, 1), None);
         assert_eq!(g.cell_bounds(0, 0), ((-0.5, -0.5), (0.5, 0.5)));
         assert_eq!(g.cell_bounds(2, 1).1, (2.5, 1.5));
+        let mut d = parse("0 0 0 0\n1 0 0 5\n0 1 0 0\n1 1 0 7\n", "d.txt").unwrap();
+        assert_eq!(d.drop_dark(), 2);
+        assert_eq!(d.present().collect::<Vec<_>>(), vec![5.0, 7.0]);
     }
 
     #[test]

@@ -125,6 +125,18 @@ pub fn quantity(label: &str) -> String {
 /// in `label` units; each cell's value printed in it when cells are large
 /// enough to hold the text (up to 400 sensors).
 pub fn plan_figure(grid: &Grid, scale: &Scale, title: &str, label: &str) -> Figure {
+    plan_figure_noting(grid, scale, title, label, 0)
+}
+
+/// [`plan_figure`], saying in the subtitle that `dark` sensors that saw
+/// no light were left out (see [`Grid::drop_dark`]).
+pub fn plan_figure_noting(
+    grid: &Grid,
+    scale: &Scale,
+    title: &str,
+    label: &str,
+    dark: usize,
+) -> Figure {
     let mut c = Chart::new("").x(Axis::new("x", "m")).y(Axis::new("y", "m"));
     c.equal_aspect = true;
     let print = grid.values.iter().flatten().count() <= 400;
@@ -154,9 +166,16 @@ pub fn plan_figure(grid: &Grid, scale: &Scale, title: &str, label: &str) -> Figu
         chart::ticks::format_number(hi.round()),
         if mean > 0.0 { lo / mean } else { 0.0 },
     ));
+    if dark > 0 {
+        f.subtitle[0].push_str(&dark_note(dark));
+    }
     f.panels.push(c);
     f.colour_bar = Some(bar(scale, &quantity(label)));
     f
+}
+
+fn dark_note(dark: usize) -> String {
+    format!("; {dark} dark sensors (0 lux, inside geometry) left out")
 }
 
 fn z_text(g: &Grid) -> String {
@@ -228,6 +247,18 @@ pub fn isolux_figure(
     title: &str,
     label: &str,
 ) -> Figure {
+    isolux_figure_noting(grid, contours, scale, title, label, 0)
+}
+
+/// [`isolux_figure`], saying that `dark` sensors were left out.
+pub fn isolux_figure_noting(
+    grid: &Grid,
+    contours: &[Contour],
+    scale: &Scale,
+    title: &str,
+    label: &str,
+    dark: usize,
+) -> Figure {
     let mut c = Chart::new("").x(Axis::new("x", "m")).y(Axis::new("y", "m"));
     c.equal_aspect = true;
     let mut sensors = Vec::new();
@@ -256,7 +287,7 @@ pub fn isolux_figure(
     } else {
         label
     };
-    let min_len = 0.15 * ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
+    let min_len = 0.05 * ((x1 - x0).powi(2) + (y1 - y0).powi(2)).sqrt();
     for ct in contours {
         // Dark enough to read on white: the palette colour, darkened.
         let Colour(r, g, b) = scale.colour(ct.level);
@@ -291,6 +322,9 @@ pub fn isolux_figure(
         chart::ticks::format_number(mean.round()),
         chart::ticks::format_number(hi.round()),
     ));
+    if dark > 0 {
+        f.subtitle[0].push_str(&dark_note(dark));
+    }
     f.panels.push(c);
     let mut b = bar(scale, &quantity(label));
     b.ticks = contours

@@ -76,6 +76,10 @@ struct Args {
     /// Title above the drawing (default: the input's name).
     #[arg(long, value_name = "TEXT")]
     title: Option<String>,
+    /// Keep grid sensors that saw no light (0 lux); by default they are
+    /// taken to stand inside geometry and left out.
+    #[arg(long)]
+    keep_dark: bool,
     /// Width of the drawing in pixels (SVG user units).
     #[arg(long, value_name = "PX", default_value_t = 1000,
           value_parser = clap::value_parser!(u32).range(500..=8000))]
@@ -132,7 +136,8 @@ fn run(args: &Args) -> Result<(), Failure> {
     reader
         .read_to_string(&mut text)
         .map_err(|e| input_error(format!("{name}: cannot read as text: {e}")))?;
-    let g = grid::parse(&text, &name).map_err(|e| input_error(e.to_string()))?;
+    let mut g = grid::parse(&text, &name).map_err(|e| input_error(e.to_string()))?;
+    let dark = if args.keep_dark { 0 } else { g.drop_dark() };
     let levels = match (&args.levels, args.step) {
         (Some(l), _) => {
             let mut l = l.clone();
@@ -173,7 +178,7 @@ fn run(args: &Args) -> Result<(), Failure> {
                 .title
                 .clone()
                 .unwrap_or_else(|| format!("Isolux lines: {name}"));
-            let fig = falsecolor::isolux_figure(&g, &lines, &s, &title, &args.label);
+            let fig = falsecolor::isolux_figure_noting(&g, &lines, &s, &title, &args.label, dark);
             let size = falsecolor::plan_size(&g, args.width);
             if format == Fmt::Svg {
                 let svg = fig.svg(size).map_err(|e| input_error(e.to_string()))?;

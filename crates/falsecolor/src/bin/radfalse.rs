@@ -73,6 +73,10 @@ struct Args {
     /// Title above the picture (default: the input's name).
     #[arg(long, value_name = "TEXT")]
     title: Option<String>,
+    /// Keep grid sensors that saw no light (0 lux); by default they are
+    /// taken to stand inside geometry and left out.
+    #[arg(long)]
+    keep_dark: bool,
     /// Width of the output in pixels (SVG user units).
     #[arg(long, value_name = "PX", default_value_t = 1000,
           value_parser = clap::value_parser!(u32).range(500..=8000))]
@@ -192,13 +196,14 @@ fn run(args: &Args) -> Result<(), Failure> {
             ))
         })?;
         let mut g = grid::parse(&text, &name).map_err(|e| input_error(e.to_string()))?;
+        let dark = if args.keep_dark { 0 } else { g.drop_dark() };
         if let Some(m) = args.mult {
             for v in g.values.iter_mut().flatten() {
                 *v *= m;
             }
         }
         let s = mk_scale(&mut g.present());
-        let fig = falsecolor::plan_figure(&g, &s, &title, &args.label);
+        let fig = falsecolor::plan_figure_noting(&g, &s, &title, &args.label, dark);
         let size = falsecolor::plan_size(&g, args.width);
         if svg {
             let body = fig.svg(size).map_err(|e| input_error(e.to_string()))?;
