@@ -325,6 +325,20 @@ pub fn isolux_figure_noting(
     if dark > 0 {
         f.subtitle[0].push_str(&dark_note(dark));
     }
+    f.legend = vec![
+        chart::LegendEntry {
+            name: format!("isolux line, labelled in {unit}"),
+            colour: Colour(60, 60, 60),
+            stroke: chart::Stroke::Solid,
+            marker: Marker::None,
+        },
+        chart::LegendEntry {
+            name: "sensor".into(),
+            colour: Colour(170, 170, 170),
+            stroke: chart::Stroke::None,
+            marker: Marker::Circle,
+        },
+    ];
     f.panels.push(c);
     let mut b = bar(scale, &quantity(label));
     b.ticks = contours
@@ -395,6 +409,12 @@ pub fn plan_size(grid: &Grid, width: u32) -> (u32, u32) {
     let (a, _) = grid.cell_bounds(0, 0);
     let (_, b) = grid.cell_bounds(grid.xs.len() - 1, grid.ys.len() - 1);
     size_for((b.0 - a.0).abs(), (b.1 - a.1).abs(), width)
+}
+
+/// [`plan_size`] with room for the isolux figure's legend row.
+pub fn isolux_size(grid: &Grid, width: u32) -> (u32, u32) {
+    let (w, h) = plan_size(grid, width);
+    (w, h + 34)
 }
 
 /// A figure size for a picture, `width` pixels across.

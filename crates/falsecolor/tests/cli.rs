@@ -104,10 +104,15 @@ fn isolux_svg_is_labelled_in_lux_over_a_plan_in_metres() {
         assert!(t.iter().any(|x| x == want), "no '{want}' in {t:?}");
     }
     // Round levels only: every label is a multiple of 100 lux.
-    for l in t.iter().filter(|x| x.ends_with(" lx")) {
-        let v: f64 = l.trim_end_matches(" lx").parse().unwrap();
-        assert_eq!(v % 100.0, 0.0, "{l}");
+    let levels: Vec<f64> = t
+        .iter()
+        .filter_map(|x| x.strip_suffix(" lx")?.parse().ok())
+        .collect();
+    assert!(levels.len() >= 8, "{levels:?}");
+    for v in levels {
+        assert_eq!(v % 100.0, 0.0, "{v} lx");
     }
+    assert!(t.iter().any(|x| x == "sensor"), "legend");
     // Lines are vectors: polylines, no embedded bitmap.
     assert!(svg.contains("<polyline"));
     assert!(!svg.contains("<image"));

@@ -179,7 +179,7 @@ fn run(args: &Args) -> Result<(), Failure> {
                 .clone()
                 .unwrap_or_else(|| format!("Isolux lines: {name}"));
             let fig = falsecolor::isolux_figure_noting(&g, &lines, &s, &title, &args.label, dark);
-            let size = falsecolor::plan_size(&g, args.width);
+            let size = falsecolor::isolux_size(&g, args.width);
             if format == Fmt::Svg {
                 let svg = fig.svg(size).map_err(|e| input_error(e.to_string()))?;
                 falsecolor::with_provenance(&svg, &command).into_bytes()
