@@ -16,7 +16,9 @@ use crate::{Axis, Chart, Colour, ColourBar, Error, Figure, LegendEntry, LegendPl
 use crate::{Series, Stroke};
 
 static FONT: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
-const FAMILY: &str = "sans-serif";
+// In SVG the same name asks viewers for DejaVu Sans first, whose metrics the
+// layout was measured with, and any sans-serif after it.
+const FAMILY: &str = "DejaVu Sans, sans-serif";
 
 const TITLE_PX: u32 = 22;
 const SUBTITLE_PX: u32 = 15;
