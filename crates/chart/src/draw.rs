@@ -79,7 +79,10 @@ pub(crate) fn png(fig: &Figure, size: (u32, u32)) -> Result<Vec<u8>, Error> {
     check_size(fig, size)?;
     let mut buf = vec![255u8; size.0 as usize * size.1 as usize * 3];
     {
-        let root = BitMapBackend::with_buffer(&mut buf, size).into_drawing_area();
+        let bmp = BitMapBackend::with_buffer(&mut buf, size);
+        let crisp = crate::crisp::Crisp::new(bmp, FONT)
+            .ok_or_else(|| Error::Draw("the embedded font does not load".into()))?;
+        let root = crisp.into_drawing_area();
         figure(&root, fig, true)?;
         root.present().map_err(de)?;
     }

@@ -38,6 +38,7 @@
 
 #![warn(missing_docs)]
 
+mod crisp;
 mod draw;
 pub mod ticks;
 
