@@ -25,8 +25,9 @@ const EXAMPLES: &str = "EXAMPLES:
 /// is drawn as a plan in metres, one cell per sensor with its value printed.
 ///
 /// The options mean what they mean to Radiance's falsecolor: -s the value at
-/// the top of the scale ('a' for automatic: the largest value rounded up to
-/// a multiple of a round step, with the divisions near -n that this takes,
+/// the top of the scale ('a' for automatic: the largest value, or for a
+/// picture its 99th percentile so that a light source in view does not
+/// flatten the scale, rounded up to a multiple of a round step, with the divisions near -n that this takes,
 /// so the legend reads 0, 250, 500 ...), -n the number of legend divisions, -l the label (the
 /// unit) of the legend, -log the decades below the maximum for a log scale,
 /// -m the multiplier from picture values to the label's unit (179 lm/W for
@@ -185,7 +186,16 @@ fn run(args: &Args) -> Result<(), Failure> {
         }
         let p = picture::read(&bytes, &name, args.mult.unwrap_or(179.0))
             .map_err(|e| input_error(e.to_string()))?;
-        let s = mk_scale(&mut p.values.iter().copied());
+        // A light source in view is far brighter than anything it lights:
+        // 'a' scales a picture to its 99th percentile, as falsecolor scales
+        // to the top of its histogram rather than to the brightest pixel.
+        let mut sorted: Vec<f64> = p.values.iter().copied().filter(|v| v.is_finite()).collect();
+        sorted.sort_by(f64::total_cmp);
+        let p99 = sorted
+            .get((sorted.len() * 99 / 100).min(sorted.len().saturating_sub(1)))
+            .copied()
+            .unwrap_or(0.0);
+        let s = mk_scale(&mut std::iter::once(p99));
         let fig = falsecolor::picture_figure(&p, &s, &title, &args.label);
         fig.png(falsecolor::picture_size(&p, args.width))
             .map_err(|e| input_error(e.to_string()))?
