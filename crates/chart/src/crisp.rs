@@ -1,30 +1,36 @@
-//! The bitmap backend with text drawn here.
+//! A backend wrapper that measures text with the embedded font, and for
+//! bitmaps also draws it.
 //!
 //! plotters 0.3.7 draws ab_glyph text by whole pixels and drops each
 //! glyph's left bearing, so letters wobble (`rad pict`). This wrapper hands
 //! every shape to plotters' `BitMapBackend` and draws text itself: glyphs
 //! placed at their fractional advance with kerning, coverage blended, the
 //! em size the SVG backend writes (`size / 1.24`), so a PNG and an SVG of
-//! one chart set the same text in the same place.
+//! one chart set the same text in the same place. Around the SVG backend it
+//! only measures (text stays `<text>`), so legend and label boxes fit the
+//! text a viewer sets in DejaVu Sans.
 
 use ab_glyph::{Font, FontRef, PxScale, ScaleFont};
-use plotters::backend::BitMapBackend;
 use plotters::prelude::DrawingBackend;
 use plotters::style::text_anchor::{HPos, VPos};
 use plotters_backend::{
     BackendColor, BackendCoord, BackendStyle, BackendTextStyle, DrawingErrorKind,
 };
 
-pub(crate) struct Crisp<'a> {
-    inner: BitMapBackend<'a>,
+pub(crate) struct Crisp<B> {
+    inner: B,
     font: FontRef<'static>,
+    /// Set text here (bitmaps) rather than hand it to the inner backend.
+    set_text: bool,
 }
 
-impl<'a> Crisp<'a> {
-    pub(crate) fn new(inner: BitMapBackend<'a>, bytes: &'static [u8]) -> Option<Crisp<'a>> {
+impl<B: DrawingBackend> Crisp<B> {
+    /// `set_text`: draw text here (for a bitmap backend).
+    pub(crate) fn new(inner: B, bytes: &'static [u8], set_text: bool) -> Option<Crisp<B>> {
         Some(Crisp {
             inner,
             font: FontRef::try_from_slice(bytes).ok()?,
+            set_text,
         })
     }
 
@@ -51,8 +57,8 @@ impl<'a> Crisp<'a> {
     }
 }
 
-impl<'a> DrawingBackend for Crisp<'a> {
-    type ErrorType = <BitMapBackend<'a> as DrawingBackend>::ErrorType;
+impl<B: DrawingBackend> DrawingBackend for Crisp<B> {
+    type ErrorType = B::ErrorType;
 
     fn get_size(&self) -> (u32, u32) {
         self.inner.get_size()
@@ -93,6 +99,32 @@ impl<'a> DrawingBackend for Crisp<'a> {
         self.inner.draw_rect(upper_left, bottom_right, style, fill)
     }
 
+    fn draw_path<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        path: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.draw_path(path, style)
+    }
+
+    fn draw_circle<S: BackendStyle>(
+        &mut self,
+        center: BackendCoord,
+        radius: u32,
+        style: &S,
+        fill: bool,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.draw_circle(center, radius, style, fill)
+    }
+
+    fn fill_polygon<S: BackendStyle, I: IntoIterator<Item = BackendCoord>>(
+        &mut self,
+        vert: I,
+        style: &S,
+    ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        self.inner.fill_polygon(vert, style)
+    }
+
     fn blit_bitmap(
         &mut self,
         pos: BackendCoord,
@@ -117,6 +149,9 @@ impl<'a> DrawingBackend for Crisp<'a> {
         style: &S,
         pos: BackendCoord,
     ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
+        if !self.set_text {
+            return self.inner.draw_text(text, style, pos);
+        }
         let colour = style.color();
         if colour.alpha == 0.0 {
             return Ok(());

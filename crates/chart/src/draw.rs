@@ -67,7 +67,10 @@ pub(crate) fn svg(fig: &Figure, size: (u32, u32)) -> Result<String, Error> {
     check_size(fig, size)?;
     let mut s = String::new();
     {
-        let root = SVGBackend::with_string(&mut s, size).into_drawing_area();
+        let svg = SVGBackend::with_string(&mut s, size);
+        let root = crate::crisp::Crisp::new(svg, FONT, false)
+            .ok_or_else(|| Error::Draw("the embedded font does not load".into()))?
+            .into_drawing_area();
         figure(&root, fig, false)?;
         root.present().map_err(de)?;
     }
@@ -80,7 +83,7 @@ pub(crate) fn png(fig: &Figure, size: (u32, u32)) -> Result<Vec<u8>, Error> {
     let mut buf = vec![255u8; size.0 as usize * size.1 as usize * 3];
     {
         let bmp = BitMapBackend::with_buffer(&mut buf, size);
-        let crisp = crate::crisp::Crisp::new(bmp, FONT)
+        let crisp = crate::crisp::Crisp::new(bmp, FONT, true)
             .ok_or_else(|| Error::Draw("the embedded font does not load".into()))?;
         let root = crisp.into_drawing_area();
         figure(&root, fig, true)?;
