@@ -729,17 +729,20 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
                     RendererKind::Radiance => format!("Radiance's rtrace, {radiance_opts}"),
                 },
             };
+            let mut r = r;
+            let mut outputs: Outputs = Vec::new();
+            if let Some((png, svg, json)) = stages::plan_drawings(&dtext, &name, VERSION)? {
+                r.plan = Some(f("_plan.png"));
+                r.isolux = Some(f("_isolux.svg"));
+                outputs.push((f("_plan.png"), png));
+                outputs.push((f("_isolux.svg"), svg.into_bytes()));
+                outputs.push((f("_isolux.geojson"), json.into_bytes()));
+            }
             let md = r.to_markdown();
+            outputs.push((lux_file.clone(), dtext.into_bytes()));
+            outputs.push((report_file.clone(), md.into_bytes()));
             build
-                .commit(
-                    "report",
-                    &inputs,
-                    &vec![
-                        (lux_file.clone(), dtext.into_bytes()),
-                        (report_file.clone(), md.into_bytes()),
-                    ],
-                    reason,
-                )
+                .commit("report", &inputs, &outputs, reason)
                 .map_err(io_err(dir))?;
             report_out = Some(r);
         }

@@ -490,3 +490,50 @@ pub fn illuminance_radiance(
     }
     Ok(lux)
 }
+
+/// The work plane's false-colour plan (PNG), isolux lines (SVG) and their
+/// GeoJSON, from `x y z lux` lines; `None` when the sensors are no grid
+/// (a sensor file of scattered points).
+pub fn plan_drawings(
+    illuminance: &str,
+    title: &str,
+    command: &str,
+) -> Result<Option<(Vec<u8>, String, String)>, StageError> {
+    let Ok(mut g) = falsecolor::grid::parse(illuminance, "illuminance") else {
+        return Ok(None);
+    };
+    let dark = g.drop_dark();
+    if g.present().next().is_none() {
+        return Ok(None);
+    }
+    let max = falsecolor::scale::auto_max(g.present(), 8);
+    let s = falsecolor::Scale::new(max);
+    let plan = falsecolor::plan_figure_noting(
+        &g,
+        &s,
+        &format!("Work-plane illuminance: {title}"),
+        "lux",
+        dark,
+    );
+    let png = plan
+        .png(falsecolor::plan_size(&g, 900))
+        .map_err(|e| err("report", e))?;
+    let levels = falsecolor::contour::round_levels(&g, 6);
+    let lines = falsecolor::contour::contours(&g, &levels);
+    let iso = falsecolor::isolux_figure_noting(
+        &g,
+        &lines,
+        &s,
+        &format!("Isolux lines: {title}"),
+        "lux",
+        dark,
+    );
+    let svg = iso
+        .svg(falsecolor::isolux_size(&g, 900))
+        .map_err(|e| err("report", e))?;
+    let svg = falsecolor::with_provenance(&svg, command);
+    let json = falsecolor::geojson(&lines);
+    let quoted = serde_json::to_string(command).unwrap_or_default();
+    let json = json.replacen('{', &format!("{{\"generator\":{quoted},"), 1);
+    Ok(Some((png, svg, json)))
+}
