@@ -1,0 +1,43 @@
+//! The bundled renderer (`render`, the engine of `radtrace`) as a
+//! [`Renderer`] for the checker, run in process. Only with the `cli`
+//! feature, which brings the renderer in.
+
+use crate::check::{self, Renderer, TraceRequest};
+
+/// The bundled renderer, in process, with rtrace's settings of the checker.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Bundled;
+
+impl Renderer for Bundled {
+    fn name(&self) -> &str {
+        "radtrace"
+    }
+
+    fn trace(&self, req: &TraceRequest) -> Result<Vec<[f64; 3]>, String> {
+        use render::run::{Config, Quantity};
+        let files = render::pattern::Files::with_path(vec![
+            req.dir.to_path_buf(),
+            req.library.to_path_buf(),
+        ]);
+        let scene = render::run::load(req.files, &files).map_err(|e| e.to_string())?;
+        let options = render::trace::Options {
+            ab: req.ab,
+            ad: check::AMBIENT_DIVISIONS,
+            lw: 1e-5,
+            st: 0.0,
+            ..Default::default()
+        };
+        let cfg = Config {
+            files: req.files.to_vec(),
+            options,
+            quantity: Quantity::Radiance,
+            chunk: 256,
+            threads: None,
+        };
+        let input = check::rays_text(req.rays);
+        let mut out = Vec::new();
+        render::run::trace_stream(&scene, &cfg, &mut input.as_bytes(), "rays", &mut out)
+            .map_err(|e| e.to_string())?;
+        check::parse_values(&String::from_utf8_lossy(&out), req.rays.len())
+    }
+}

@@ -1,0 +1,320 @@
+//! The library as a whole: every entry through the checker (real Radiance
+//! against the bundled renderer), the committed pictures fresh, the
+//! examples' codes all present with their appearance, the oriented
+//! mapping true on walls of any direction.
+
+use radlib::bundled::Bundled;
+use radlib::check::{self, Renderer, Rtrace, TraceRequest};
+use radlib::Library;
+
+fn lib() -> Library {
+    Library::open(radlib::bundled_root()).expect("the bundled library opens")
+}
+
+fn rtrace() -> Option<Rtrace> {
+    testkit::radiance().map(|r| Rtrace {
+        bin: r.bin,
+        lib: r.lib,
+    })
+}
+
+#[test]
+fn every_entry_passes_the_checker() {
+    let lib = lib();
+    let dir = tempfile::tempdir().unwrap();
+    let rt = rtrace();
+    let mut renderers: Vec<&dyn Renderer> = Vec::new();
+    if let Some(r) = &rt {
+        renderers.push(r);
+    }
+    renderers.push(&Bundled);
+    let reports = check::check_all(&lib, &renderers, dir.path()).unwrap();
+    assert_eq!(
+        reports.len(),
+        lib.index.materials.len() + lib.index.backgrounds.len()
+    );
+    let failed: Vec<String> = reports
+        .iter()
+        .filter(|r| !r.ok())
+        .map(|r| r.to_text())
+        .collect();
+    assert!(
+        failed.is_empty(),
+        "entries failing the check:\n{}",
+        failed.join("")
+    );
+    // the read-back is a real number: a plain white of 0.8 reflects 0.8
+    let white = reports.iter().find(|r| r.entry == "00001").unwrap();
+    let f = &white.findings.as_ref().unwrap()[0];
+    for (name, v) in &f.values {
+        assert!((v[0] - 0.8).abs() < 1e-3, "{name}: {v:?}");
+    }
+    assert_eq!(f.values.len(), renderers.len());
+}
+
+#[test]
+fn committed_pictures_and_data_are_what_the_recipes_make() {
+    let lib = lib();
+    let files = radlib::generate::library_files(&lib).unwrap();
+    assert!(files.len() >= 17, "{} generated files", files.len());
+    for (rel, bytes) in files {
+        let committed = std::fs::read(lib.path(&rel))
+            .unwrap_or_else(|e| panic!("{rel}: {e} (run `radlib generate`)"));
+        assert!(committed == bytes, "{rel} is stale: run `radlib generate`");
+    }
+}
+
+/// Every code the example models use is in the index, and its definition
+/// is examples/materials.rad's to 0.1 % (same type, same parameters).
+#[test]
+fn the_examples_codes_keep_their_appearance() {
+    let root = testkit::workspace_root();
+    let mut codes = std::collections::BTreeSet::new();
+    for model in ["tree", "testroom", "reception"] {
+        let text =
+            std::fs::read_to_string(root.join(format!("examples/{model}/{model}.asc"))).unwrap();
+        for line in text.lines() {
+            let w: Vec<&str> = line.split_whitespace().collect();
+            if w.len() == 2 && w[0].eq_ignore_ascii_case("MATERIAL") {
+                codes.insert(w[1].to_string());
+            }
+        }
+    }
+    codes.insert("00001".into()); // EAGLE's default
+    assert!(codes.len() >= 19, "{codes:?}");
+    let old = radscene::parse_file(root.join("examples/materials.rad")).unwrap();
+    let lib = lib();
+    let r = lib.resolve(&codes.iter().collect::<Vec<_>>()).unwrap();
+    for (_, defs) in &r.entries {
+        let d = defs.last().unwrap();
+        let o = old
+            .iter()
+            .find(|p| p.ident == d.id)
+            .unwrap_or_else(|| panic!("{} not in examples/materials.rad", d.id));
+        assert_eq!(o.ptype, d.rtype, "{}", d.id);
+        assert_eq!(o.rargs.len(), d.rargs.len(), "{}", d.id);
+        for (a, b) in o.rargs.iter().zip(&d.rargs) {
+            assert!(
+                (a - b).abs() <= 1e-3 * a.abs().max(1e-3),
+                "{}: {:?} vs {:?}",
+                d.id,
+                o.rargs,
+                d.rargs
+            );
+        }
+    }
+}
+
+#[test]
+fn unknown_codes_name_the_closest() {
+    let e = lib().resolve(&["00001", "0002", "00003"]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "material code '0002' is not in the library (closest: 00002, 00012, 00020)"
+    );
+}
+
+#[test]
+fn definitions_come_in_dependency_order_with_their_files() {
+    let r = lib().resolve(&["00020", "00001", "00020"]).unwrap();
+    assert_eq!(r.entries.len(), 2);
+    let ids: Vec<(&str, &str, &str)> = r.entries[0]
+        .1
+        .iter()
+        .map(|d| (d.modifier.as_str(), d.rtype.as_str(), d.id.as_str()))
+        .collect();
+    assert_eq!(
+        ids,
+        [
+            ("void", "colorpict", "00020.pict"),
+            ("00020.pict", "texdata", "00020.bump"),
+            ("00020.bump", "plastic", "00020")
+        ]
+    );
+    assert_eq!(
+        r.files,
+        [
+            "radlib.cal",
+            "materials/pictures/brick.hdr",
+            "materials/data/brick-bump-u.dat",
+            "materials/data/brick-bump-v.dat"
+        ]
+    );
+    let text = r.to_text();
+    assert!(text.starts_with(
+        "# library files used (found along RAYPATH): radlib.cal materials/pictures/brick.hdr"
+    ));
+    let parsed = radscene::parse_str(&text, "m.rad").unwrap();
+    assert_eq!(parsed.len(), 4);
+}
+
+/// rl_u and rl_v of radlib.cal, read through a glow whose colour they
+/// are: on a vertical wall of any azimuth rl_v is the height and rl_u
+/// the distance along the wall; on a cylinder about the origin rl_u is
+/// the arc length. Real rtrace and the bundled renderer alike.
+#[test]
+fn mappings_follow_the_surface_in_both_renderers() {
+    let lib = lib();
+    let dir = tempfile::tempdir().unwrap();
+    let cal = std::fs::read_to_string(lib.path("radlib.cal")).unwrap();
+    std::fs::write(
+        dir.path().join("uv.cal"),
+        format!("{cal}\nuv_r = 100 + rl_u;\nuv_g = 100 + rl_v;\nuv_b = 100;\n"),
+    )
+    .unwrap();
+    let mut scene = String::from(
+        "void colorfunc uv\n4 uv_r uv_g uv_b uv.cal\n0\n0\nuv glow uvglow\n0\n0\n4 1 1 1 0\n",
+    );
+    let mut rays = Vec::new();
+    let mut want = Vec::new();
+    for (k, az) in [0.0f64, 37.0, 90.0, 145.0, 200.0, 300.0].iter().enumerate() {
+        // a wall 1 m from its own origin offset, facing azimuth az (from +x, counter-clockwise)
+        // exact zeros where they belong: rtrace's octree walk misses a wall
+        // on a cell boundary for a direction of -6e-17
+        let a = az.to_radians();
+        let z = |v: f64| if v.abs() < 1e-12 { 0.0 } else { v };
+        let n = [z(a.cos()), z(a.sin()), 0.0];
+        let h = [-n[1], n[0], 0.0];
+        // walls stacked 10 m apart, so no wall hides another
+        let (c, z0) = ([3.0 * n[0], 3.0 * n[1], 0.0], 10.0 * k as f64);
+        let corner = |s: f64, z: f64| [c[0] + s * h[0], c[1] + s * h[1], z0 + z];
+        let pts = [
+            corner(-2.0, 0.0),
+            corner(2.0, 0.0),
+            corner(2.0, 3.0),
+            corner(-2.0, 3.0),
+        ];
+        scene.push_str(&format!("uvglow polygon wall{k}\n0\n0\n12"));
+        for p in pts {
+            scene.push_str(&format!(" {} {} {}", p[0], p[1], p[2]));
+        }
+        scene.push('\n');
+        for (s, z) in [(-0.5, 0.7), (1.2, 2.1)] {
+            let p = corner(s, z);
+            rays.push([p[0] + n[0], p[1] + n[1], p[2], -n[0], -n[1], 0.0]);
+            want.push((format!("wall {az}"), s, z0 + z));
+        }
+    }
+    // a cylinder of radius 2 about the vertical through the origin, far below the walls
+    scene.push_str("uvglow cylinder round\n0\n0\n7 0 0 -20 0 0 -10 2\n");
+    for th in [0.3f64, 1.1, 2.0] {
+        rays.push([
+            5.0 * th.cos(),
+            5.0 * th.sin(),
+            -15.0,
+            -th.cos(),
+            -th.sin(),
+            0.0,
+        ]);
+    }
+    let f = dir.path().join("uv.rad");
+    std::fs::write(&f, &scene).unwrap();
+    let files = vec![f];
+    let req = TraceRequest {
+        dir: dir.path(),
+        files: &files,
+        library: &lib.root,
+        rays: &rays,
+        ab: 0,
+    };
+    let mut results = vec![Bundled.trace(&req).unwrap()];
+    if let Some(rt) = rtrace() {
+        results.push(rt.trace(&req).unwrap());
+    }
+    for v in &results {
+        for (i, (what, _, z)) in want.iter().enumerate() {
+            assert!(
+                (v[i][1] - 100.0 - z).abs() < 5e-4,
+                "{what}: rl_v {} for height {z}: ray {:?} gave {:?}",
+                v[i][1] - 100.0,
+                rays[i],
+                v[i]
+            );
+        }
+        for i in (0..want.len()).step_by(2) {
+            let du = v[i + 1][0] - v[i][0];
+            let ds = want[i + 1].1 - want[i].1;
+            assert!(
+                (du - ds).abs() < 5e-4,
+                "{}: rl_u moved {du} for {ds} m along the wall",
+                want[i].0
+            );
+        }
+        let n = want.len();
+        let (u0, u1, u2) = (v[n][0], v[n + 1][0], v[n + 2][0]);
+        assert!(
+            (u1 - u0 - 2.0 * 0.8).abs() < 1e-3 && (u2 - u1 - 2.0 * 0.9).abs() < 1e-3,
+            "cylinder arc lengths {} {}",
+            u1 - u0,
+            u2 - u1
+        );
+        assert!(
+            (v[n][1] - 100.0 + 15.0).abs() < 5e-4,
+            "cylinder height {}",
+            v[n][1] - 100.0
+        );
+    }
+}
+
+/// Real rtrace and the bundled renderer give the same radiance on a
+/// bump-mapped surface (the texdata the library writes for the thesis's
+/// texpict), point by point, under a sun: direct light, no noise.
+#[test]
+fn bump_maps_render_alike_in_rtrace_and_radtrace() {
+    let Some(rt) = rtrace() else { return };
+    let lib = lib();
+    let dir = tempfile::tempdir().unwrap();
+    let r = lib.resolve(&["00036"]).unwrap();
+    let scene = format!(
+        "void light sun_light\n0\n0\n3 1e6 1e6 1e6\nsun_light source sun\n0\n0\n4 0.3 -0.5 0.81 0.5\n{}\n00036 polygon pool\n0\n0\n12 -5 -5 0 5 -5 0 5 5 0 -5 5 0\n",
+        r.to_text()
+    );
+    let f = dir.path().join("pool.rad");
+    std::fs::write(&f, scene).unwrap();
+    let files = vec![f];
+    // view at 60 degrees from the normal: the sun's mirror glint is off,
+    // the diffuse part follows every tilt of the normal
+    let rays: Vec<[f64; 6]> = (0..200)
+        .map(|i| {
+            let (x, y) = (-1.0 + 0.0173 * i as f64, 0.4 + 0.0051 * i as f64);
+            [x - 0.866, y, 0.5, 0.866, 0.0, -0.5]
+        })
+        .collect();
+    let req = TraceRequest {
+        dir: dir.path(),
+        files: &files,
+        library: &lib.root,
+        rays: &rays,
+        ab: 0,
+    };
+    let ours = Bundled.trace(&req).unwrap();
+    let theirs = rt.trace(&req).unwrap();
+    let flat = {
+        let plain = "void light sun_light\n0\n0\n3 1e6 1e6 1e6\nsun_light source sun\n0\n0\n4 0.3 -0.5 0.81 0.5\nvoid plastic w\n0\n0\n5 .02 .05 .06 .02 0\nw polygon pool\n0\n0\n12 -5 -5 0 5 -5 0 5 5 0 -5 5 0\n";
+        let f = dir.path().join("flat.rad");
+        std::fs::write(&f, plain).unwrap();
+        let files = vec![f];
+        Bundled
+            .trace(&TraceRequest {
+                files: &files,
+                ..req.clone()
+            })
+            .unwrap()[0][2]
+    };
+    let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+    for (i, (a, b)) in ours.iter().zip(&theirs).enumerate() {
+        for c in 0..3 {
+            assert!(
+                (a[c] - b[c]).abs() <= 5e-3 * a[c].abs().max(b[c].abs()) + 1e-6,
+                "ray {i} channel {c}: radtrace {a:?}, rtrace {b:?}"
+            );
+        }
+        lo = lo.min(b[2]);
+        hi = hi.max(b[2]);
+    }
+    // the bumps show: blue varies by more than 3 % below and 5 % above the flat value
+    assert!(
+        lo < 0.97 * flat && hi > 1.05 * flat,
+        "flat {flat}, bumped {lo}..{hi}"
+    );
+}
