@@ -35,6 +35,7 @@ pub mod generate;
 pub mod index;
 pub mod picture;
 pub mod resolve;
+pub mod texpict;
 
 pub use error::{Error, Loc};
 pub use index::{Index, Kind, Material};

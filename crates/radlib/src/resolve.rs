@@ -343,6 +343,30 @@ impl Library {
         Ok(self.background_defs(bg))
     }
 
+    /// A matt background of colour `rgb` (xradconvert's Background
+    /// panel): genrad's brightness, this chromaticity.
+    pub fn matt_background(&self, rgb: [f64; 3]) -> Result<Resolved, Error> {
+        if rgb.iter().any(|v| !v.is_finite() || *v < 0.0) || convert::grey(rgb) <= 0.0 {
+            return Err(Error::Invalid {
+                loc: Loc::file("--rgb"),
+                entry: "matt".into(),
+                message: "the colour must be non-negative with a positive grey".into(),
+            });
+        }
+        Ok(self.background_defs(&Background {
+            name: "matt".into(),
+            description: format!(
+                "matt, colour {} {} {}",
+                num(rgb[0]),
+                num(rgb[1]),
+                num(rgb[2])
+            ),
+            picture: None,
+            rgb: Some(rgb),
+            loc: Loc::file("--rgb"),
+        }))
+    }
+
     fn background_defs(&self, bg: &Background) -> Resolved {
         let id = format!("{}_sky", bg.name);
         let mut files = vec![];

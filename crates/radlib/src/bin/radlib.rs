@@ -62,7 +62,12 @@ enum Cmd {
     /// Write a sky background to put after genrad's sky (`genrad --emit`, no --scene).
     Background {
         /// Background name (see `radlib list`).
-        name: String,
+        #[arg(required_unless_present = "rgb")]
+        name: Option<String>,
+        /// A matt background of this colour instead (only its chromaticity
+        /// counts; genrad's skyfunc gives the brightness).
+        #[arg(long, num_args = 3, value_names = ["R", "G", "B"], conflicts_with = "name")]
+        rgb: Option<Vec<f64>>,
         /// Write to FILE (atomically) instead of standard output.
         #[arg(short, long, value_name = "FILE")]
         output: Option<PathBuf>,
@@ -78,6 +83,32 @@ enum Cmd {
         /// Check without real Radiance.
         #[arg(long)]
         no_radiance: bool,
+        /// Write to FILE (atomically) instead of standard output.
+        #[arg(short, long, value_name = "FILE")]
+        output: Option<PathBuf>,
+    },
+    /// Turn the thesis's texpict (a bump picture) into texdata and its two
+    /// data files, for real Radiance and the bundled renderer.
+    ///
+    /// Arguments as the thesis's texpict: A1 tile height / width (must be
+    /// the picture's), A2 x scale and A3 y scale (the tile's width and
+    /// height on the surface), A4 the multiplier. The data files are
+    /// written as PREFIX-u.dat and PREFIX-v.dat.
+    Texpict {
+        /// The bump picture (Radiance HDR, PNG or JPEG).
+        picture: PathBuf,
+        /// The texpict's real arguments: aspect [x scale [y scale [multiplier]]].
+        #[arg(required = true, num_args = 1..=4)]
+        args: Vec<f64>,
+        /// Identifier of the texture.
+        #[arg(short = 'n', long, default_value = "bump", value_name = "ID")]
+        name: String,
+        /// Its modifier.
+        #[arg(short = 'm', long, default_value = "void", value_name = "MOD")]
+        modifier: String,
+        /// Path prefix of the two data files.
+        #[arg(long, value_name = "PREFIX")]
+        data: Option<String>,
         /// Write to FILE (atomically) instead of standard output.
         #[arg(short, long, value_name = "FILE")]
         output: Option<PathBuf>,
@@ -164,9 +195,15 @@ fn run(args: &Args) -> Result<(), Failure> {
             out.write_all(r.to_text().as_bytes())?;
             out.finish()
         }
-        Cmd::Background { name, output } => {
+        Cmd::Background { name, rgb, output } => {
             let lib = open(args)?;
-            let r = lib.background(name).map_err(lib_err)?;
+            let r = match (name, rgb) {
+                (Some(n), _) => lib.background(n).map_err(lib_err)?,
+                (None, Some(c)) => lib.matt_background([c[0], c[1], c[2]]).map_err(lib_err)?,
+                (None, None) => {
+                    return Err(cliutil::usage_error("a background name or --rgb R G B"))
+                }
+            };
             let mut out = Output::create(output.as_deref())?;
             writeln!(out, "{}", cliutil::provenance_line(PROG))?;
             out.write_all(r.to_text().as_bytes())?;
@@ -229,6 +266,27 @@ fn run(args: &Args) -> Result<(), Failure> {
                 )));
             }
             Ok(())
+        }
+        Cmd::Texpict {
+            picture,
+            args: a,
+            name,
+            modifier,
+            data,
+            output,
+        } => {
+            let prefix = data.clone().unwrap_or_else(|| name.clone());
+            let t =
+                radlib::texpict::texpict(modifier, name, picture, a, &prefix).map_err(lib_err)?;
+            for (f, text) in &t.data {
+                let mut o = Output::create(Some(std::path::Path::new(f)))?;
+                o.write_all(text.as_bytes())?;
+                o.finish()?;
+            }
+            let mut out = Output::create(output.as_deref())?;
+            writeln!(out, "{}", cliutil::provenance_line(PROG))?;
+            out.write_all(t.def.to_text().as_bytes())?;
+            out.finish()
         }
         Cmd::Generate => {
             let lib = open(args)?;
