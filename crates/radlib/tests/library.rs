@@ -318,3 +318,54 @@ fn bump_maps_render_alike_in_rtrace_and_radtrace() {
         "flat {flat}, bumped {lo}..{hi}"
     );
 }
+
+/// skymap.cal puts the picture where its recipe drew it: the midday
+/// sun's white halo at 60 degrees in the north (+y), plain blue opposite,
+/// at genrad's brightness (grey 1 under a uniform skyfunc of 1).
+#[test]
+fn sky_pictures_face_the_right_way() {
+    let lib = lib();
+    let dir = tempfile::tempdir().unwrap();
+    let bg = lib.background("midday").unwrap();
+    let f = dir.path().join("sky.rad");
+    std::fs::write(
+        &f,
+        format!(
+            "void brightfunc skyfunc\n2 skybr skybright.cal\n0\n3 3 1 1\n{}",
+            bg.to_text()
+        ),
+    )
+    .unwrap();
+    let files = vec![f];
+    let rays = [
+        [0.0, 0.0, 0.0, 0.0, 0.5, 0.866],
+        [0.0, 0.0, 0.0, 0.0, -0.5, 0.866],
+        [0.0, 0.0, 0.0, 0.0, 0.0, -1.0],
+    ];
+    let req = TraceRequest {
+        dir: dir.path(),
+        files: &files,
+        library: &lib.root,
+        rays: &rays,
+        ab: 0,
+    };
+    let mut all = vec![Bundled.trace(&req).unwrap()];
+    if let Some(rt) = rtrace() {
+        all.push(rt.trace(&req).unwrap());
+    }
+    for v in all {
+        let (sun, opposite, ground) = (v[0], v[1], v[2]);
+        assert!(sun[2] / sun[0] < 1.3, "no white halo at the sun: {sun:?}");
+        assert!(
+            opposite[2] / opposite[0] > 2.0,
+            "not blue opposite the sun: {opposite:?}"
+        );
+        assert!(ground[0] > ground[2], "the ground is not brown: {ground:?}");
+        for c in [sun, opposite, ground] {
+            assert!(
+                (radlib::convert::grey(c) - 1.0).abs() < 1e-3,
+                "brightness not kept: {c:?}"
+            );
+        }
+    }
+}
