@@ -256,3 +256,35 @@ mod tests {
         assert_eq!(edit_distance("kitten", "sitting"), 3);
     }
 }
+
+#[cfg(test)]
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// Any physical set of fractions comes back out of Radiance's trans
+        /// model exactly.
+        #[test]
+        fn trans_round_trips(rd in 0.0..1.0f64, rs in 0.0..0.2f64, td in 0.0..1.0f64, ts in 0.0..1.0f64) {
+            let scale = (rd + rs + td + ts).max(1.0);
+            let (rd, rs, td, ts) = (rd / scale, rs / scale, td / scale, ts / scale);
+            prop_assume!(rd + td + ts > 1e-6);
+            let (c, s, t, tsp) = trans_params(rd, rs, td, ts).unwrap();
+            prop_assert!((c * (1.0 - t) * (1.0 - s) - rd).abs() < 1e-12);
+            prop_assert!((c * t * (1.0 - s) - (td + ts)).abs() < 1e-12);
+            prop_assert!((c * t * (1.0 - s) * tsp - ts).abs() < 1e-12);
+        }
+
+        /// The glass formula inverts Radiance's two-surface transmittance
+        /// for every transmittance a clear pane can reach, to 1e-5 relative
+        /// from Tn 0.05 up (its ten-digit constants cancel below: 1e-4 at
+        /// Tn 0.01, 1 % at 0.001).
+        #[test]
+        fn glass_round_trips(t in 0.05..0.918f64) {
+            let tn = glass_transmissivity(t);
+            prop_assert!(tn > 0.0 && tn <= 1.0);
+            prop_assert!((glass_transmittance(tn) - t).abs() < 1e-5 * t);
+        }
+    }
+}

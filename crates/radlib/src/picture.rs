@@ -413,6 +413,9 @@ pub fn texdata_files(pict: &radcal::data::DataArray) -> Result<[String; 2], Erro
         return Err(bad("a bump picture must be a 2-D colour picture"));
     }
     let (ny, nx) = (pict.dims[0].ne, pict.dims[1].ne);
+    if nx == 0 || ny == 0 || pict.values.len() != nx * ny * 3 {
+        return Err(bad("a bump picture's pixels do not fill its resolution"));
+    }
     let (ys, xs) = (pict.dims[0].siz, pict.dims[1].siz);
     let mut out = [String::new(), String::new()];
     for (chan, text) in out.iter_mut().enumerate() {

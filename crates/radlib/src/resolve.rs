@@ -192,9 +192,12 @@ impl Library {
         self.root.join(rel)
     }
 
-    fn picture(&self, name: &str) -> &Picture {
-        // Pictures named by entries are checked to exist when the index is read.
-        &self.index.pictures[name]
+    fn picture(&self, name: &str) -> Result<&Picture, Error> {
+        // Checked when the index is read; an index built by hand may still lack it.
+        self.index.pictures.get(name).ok_or_else(|| Error::File {
+            loc: Loc::file(INDEX_FILE),
+            message: format!("no picture '{name}' in the index"),
+        })
     }
 
     /// The picture's coordinate extent (xsiz, ysiz) and resolution, read
@@ -257,7 +260,11 @@ impl Library {
     fn comment(&self, m: &Material) -> String {
         let mut c = format!("{} {}: {}", m.code, m.name, m.description);
         for s in &m.sources {
-            let _ = write!(c, "\nsource: {}", self.index.sources[s]);
+            let _ = write!(
+                c,
+                "\nsource: {}",
+                self.index.sources.get(s).map_or(s.as_str(), String::as_str)
+            );
         }
         c
     }
@@ -269,7 +276,7 @@ impl Library {
         let mut files = Vec::new();
         let mut modifier = "void".to_string();
         if let Some(map) = &m.picture {
-            let pic = self.picture(&map.picture);
+            let pic = self.picture(&map.picture)?;
             let (xs, ys, _, _) = self.picture_geometry(pic)?;
             let id = format!("{}.pict", m.code);
             defs.push(Def {
@@ -292,7 +299,7 @@ impl Library {
             modifier = id;
         }
         if let Some(b) = &m.bump {
-            let pic = self.picture(&b.picture);
+            let pic = self.picture(&b.picture)?;
             let (xs, ys, w, h) = self.picture_geometry(pic)?;
             let id = format!("{}.bump", m.code);
             defs.push(Def {
@@ -340,7 +347,7 @@ impl Library {
                 ),
             });
         };
-        Ok(self.background_defs(bg))
+        self.background_defs(bg)
     }
 
     /// A matt background of colour `rgb` (xradconvert's Background
@@ -353,7 +360,7 @@ impl Library {
                 message: "the colour must be non-negative with a positive grey".into(),
             });
         }
-        Ok(self.background_defs(&Background {
+        self.background_defs(&Background {
             name: "matt".into(),
             description: format!(
                 "matt, colour {} {} {}",
@@ -364,15 +371,15 @@ impl Library {
             picture: None,
             rgb: Some(rgb),
             loc: Loc::file("--rgb"),
-        }))
+        })
     }
 
-    fn background_defs(&self, bg: &Background) -> Resolved {
+    fn background_defs(&self, bg: &Background) -> Result<Resolved, Error> {
         let id = format!("{}_sky", bg.name);
         let mut files = vec![];
         let pattern = match (&bg.picture, &bg.rgb) {
             (Some(p), _) => {
-                let pic = self.picture(p);
+                let pic = self.picture(p)?;
                 files.push(SKYMAP_CAL.to_string());
                 files.push(pic.file.clone());
                 Def {
@@ -421,7 +428,7 @@ impl Library {
             "background {}: {}\nput after `genrad ... --emit` (without --scene): its skyfunc gives the brightness, this the colour",
             bg.name, bg.description
         );
-        Resolved {
+        Ok(Resolved {
             entries: vec![(
                 comment,
                 vec![
@@ -433,7 +440,7 @@ impl Library {
                 ],
             )],
             files,
-        }
+        })
     }
 
     /// Every library file the index names (function files, pictures, data),

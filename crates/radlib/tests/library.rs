@@ -369,3 +369,42 @@ fn sky_pictures_face_the_right_way() {
         }
     }
 }
+
+/// `radlib resolve --copy DIR` copies exactly the files the definitions
+/// name, so the scene renders with DIR as its only library.
+#[test]
+fn resolve_copies_the_files_it_names() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_radlib"))
+        .args(["resolve", "00036", "00001", "--copy"])
+        .arg(dir.path())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut got = Vec::new();
+    for sub in ["", "materials/pictures", "materials/data"] {
+        if let Ok(rd) = std::fs::read_dir(dir.path().join(sub)) {
+            for e in rd.flatten() {
+                if e.path().is_file() {
+                    got.push(format!("{sub}/{}", e.file_name().to_string_lossy()));
+                }
+            }
+        }
+    }
+    got.sort();
+    assert_eq!(
+        got,
+        [
+            "/radlib.cal",
+            "materials/data/water-bump-u.dat",
+            "materials/data/water-bump-v.dat"
+        ]
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.starts_with("# radlib resolve 00036 00001 --copy "));
+    assert!(text.contains("00036.bump plastic 00036\n"));
+}
