@@ -6,6 +6,7 @@
 use radlib::bundled::Bundled;
 use radlib::check::{self, Renderer, Rtrace, TraceRequest};
 use radlib::Library;
+use std::f64::consts::PI;
 
 fn lib() -> Library {
     Library::open(radlib::bundled_root()).expect("the bundled library opens")
@@ -207,6 +208,37 @@ fn mappings_follow_the_surface_in_both_renderers() {
             0.0,
         ]);
     }
+    // a faceted round wall of 24 facets about the origin, radius 3, facing
+    // out, at z -40..-37: across each facet edge rl_u runs on
+    let facets = 24;
+    for i in 0..facets {
+        let (a0, a1) = (
+            i as f64 * 2.0 * PI / facets as f64,
+            (i + 1) as f64 * 2.0 * PI / facets as f64,
+        );
+        scene.push_str(&format!(
+            "uvglow polygon facet{i}\n0\n0\n12 {} {} -40 {} {} -40 {} {} -37 {} {} -37\n",
+            3.0 * a0.cos(),
+            3.0 * a0.sin(),
+            3.0 * a1.cos(),
+            3.0 * a1.sin(),
+            3.0 * a1.cos(),
+            3.0 * a1.sin(),
+            3.0 * a0.cos(),
+            3.0 * a0.sin()
+        ));
+    }
+    let edge = 5.0 * 2.0 * PI / facets as f64;
+    for th in [edge - 0.002, edge + 0.002, edge + 0.1] {
+        rays.push([
+            6.0 * th.cos(),
+            6.0 * th.sin(),
+            -38.0,
+            -th.cos(),
+            -th.sin(),
+            0.0,
+        ]);
+    }
     let f = dir.path().join("uv.rad");
     std::fs::write(&f, &scene).unwrap();
     let files = vec![f];
@@ -252,6 +284,23 @@ fn mappings_follow_the_surface_in_both_renderers() {
             (v[n][1] - 100.0 + 15.0).abs() < 5e-4,
             "cylinder height {}",
             v[n][1] - 100.0
+        );
+        // across a facet edge of the round wall rl_u jumps by no more than
+        // R (d cos(d/2) - 2 sin(d/2)) for facets of d radians (4.5 mm for
+        // 15 degrees at 3 m), then runs on at the radius's rate
+        let (e0, e1, e2) = (v[n + 3][0], v[n + 4][0], v[n + 5][0]);
+        let d = 2.0 * PI / 24.0;
+        let jump = 3.0 * (d * (d / 2.0).cos() - 2.0 * (d / 2.0).sin());
+        let chord = 2.0 * 3.0 * (d / 2.0).cos() * 0.002;
+        assert!(
+            (e1 - e0 - chord - jump).abs() < 5e-4,
+            "across the facet edge: {}",
+            e1 - e0
+        );
+        assert!(
+            (e2 - e1 - 3.0 * 0.098).abs() < 0.01,
+            "facet arc {}",
+            e2 - e1
         );
     }
 }
