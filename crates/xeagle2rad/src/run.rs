@@ -357,38 +357,44 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
                 text.push('\n');
             }
         }
-        let reason = build.reason("materials", &inputs, &[&materials_file]);
+        // The codes no project file defines come from the library, with the
+        // pictures and data files they name (thesis 5.2.2 step 2).
+        let defined = stages::defined_materials(&text);
+        let missing: Vec<String> = info
+            .codes
+            .iter()
+            .filter(|c| !defined.contains(c.as_str()))
+            .cloned()
+            .collect();
+        let (lib_text, lib_files) = stages::library_materials(&missing)?;
+        inputs.push(Input::bytes("library entries", lib_text.as_bytes()));
+        for (name, bytes) in &lib_files {
+            inputs.push(Input::bytes(format!("library file {name}"), bytes));
+        }
+        let mut outs: Vec<&str> = vec![&materials_file];
+        outs.extend(lib_files.iter().map(|(n, _)| n.as_str()));
+        let reason = build.reason("materials", &inputs, &outs);
         if reason == Reason::UpToDate {
             ev.stage("materials", "up to date");
             build.skipped("materials");
         } else {
             ev.stage(
                 "materials",
-                &format!("{} codes: {}", info.codes.len(), info.codes.join(" ")),
+                &format!(
+                    "{} codes: {} ({} from the library)",
+                    info.codes.len(),
+                    info.codes.join(" "),
+                    missing.len()
+                ),
             );
-            let defined = stages::defined_materials(&text);
-            let missing: Vec<&String> = info
-                .codes
-                .iter()
-                .filter(|c| !defined.contains(c.as_str()))
-                .collect();
-            if !missing.is_empty() {
-                return Err(RunError::Stage(StageError {
-                    stage: "materials",
-                    message: format!(
-                        "no definition for material code{} {}: add them to a file named in [files] materials",
-                        if missing.len() > 1 { "s" } else { "" },
-                        missing.iter().map(|s| s.as_str()).collect::<Vec<_>>().join(", ")
-                    ),
-                }));
+            if !lib_text.is_empty() {
+                text.push_str("# from the material library\n");
+                text.push_str(&lib_text);
             }
+            let mut outputs: Outputs = vec![(materials_file.clone(), text.into_bytes())];
+            outputs.extend(lib_files);
             build
-                .commit(
-                    "materials",
-                    &inputs,
-                    &vec![(materials_file.clone(), text.into_bytes())],
-                    reason,
-                )
+                .commit("materials", &inputs, &outputs, reason)
                 .map_err(io_err(dir))?;
         }
     }

@@ -537,3 +537,36 @@ pub fn plan_drawings(
     let json = json.replacen('{', &format!("{{\"generator\":{quoted},"), 1);
     Ok(Some((png, svg, json)))
 }
+
+/// The material library's root: `XEAGLE2RAD_LIBRARIES` when set, else the
+/// toolchain's own `libraries/`.
+pub fn library_root() -> std::path::PathBuf {
+    std::env::var_os("XEAGLE2RAD_LIBRARIES")
+        .map(std::path::PathBuf::from)
+        .unwrap_or_else(radlib::bundled_root)
+}
+
+/// The library's definitions of `codes` (dependency order) and copies of
+/// the pictures and data files they name, by their library-relative names
+/// (so RAYPATH's `.` finds them in the project). An unknown code is one
+/// error naming it and the closest known codes.
+pub fn library_materials(codes: &[String]) -> Result<(String, Vec<(String, Vec<u8>)>), StageError> {
+    if codes.is_empty() {
+        return Ok((String::new(), Vec::new()));
+    }
+    let lib = radlib::Library::open(library_root()).map_err(|e| err("materials", e))?;
+    let r = lib.resolve(codes).map_err(|e| err("materials", e))?;
+    let mut files = Vec::new();
+    for f in &r.files {
+        let p = lib.path(f);
+        // Function files (.cal) are found along RAYPATH by every renderer;
+        // pictures and data are the project's own copies.
+        if f.ends_with(".cal") {
+            continue;
+        }
+        let bytes =
+            std::fs::read(&p).map_err(|e| err("materials", format!("{}: {e}", p.display())))?;
+        files.push((f.clone(), bytes));
+    }
+    Ok((r.to_text(), files))
+}

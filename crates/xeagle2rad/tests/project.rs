@@ -249,3 +249,37 @@ fn bundled_and_real_radiance_agree_on_the_test_room() {
         100.0 * rel
     );
 }
+
+#[test]
+fn codes_come_from_the_library_and_an_unknown_code_names_the_closest() {
+    let dir = testroom_project();
+    // No project material file: every code from the library.
+    let opts = dir.path().join("xeagle2rad.toml");
+    let t = fs::read_to_string(&opts)
+        .unwrap()
+        .replace("materials = [\"materials.rad\"]", "materials = []");
+    fs::write(&opts, t).unwrap();
+    let out = run(&["convert"], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let m = fs::read_to_string(dir.path().join("testroom_materials.rad")).unwrap();
+    assert!(m.contains("# from the material library"), "{m}");
+    for code in ["00001", "00002", "00003", "00004", "00005"] {
+        assert!(
+            m.lines().any(|l| l.split_whitespace().nth(2) == Some(code)),
+            "{code} not defined in\n{m}"
+        );
+    }
+    // The floor's code made unknown.
+    let model = dir.path().join("testroom.asc");
+    let t = fs::read_to_string(&model)
+        .unwrap()
+        .replace("MATERIAL 00003", "MATERIAL 00093");
+    fs::write(&model, t).unwrap();
+    let out = run(&["convert"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    let err = text(&out.stderr);
+    assert!(
+        err.contains("materials:") && err.contains("00093") && err.contains("closest"),
+        "{err}"
+    );
+}
