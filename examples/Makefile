@@ -21,7 +21,6 @@
 BIN       ?= ../target/release
 OUT       ?= ../out
 MODELS    ?= tree testroom reception
-MATERIALS ?= materials.rad
 # rendering settings (rtrace spelling): -ab bounces, -ad hemisphere samples
 RENDER    ?= -ab 3 -ad 512 -lw 0.001
 # sensor grid spacing (m) and height above the model's floor (m)
@@ -57,19 +56,24 @@ $(OUT)/%/parts.list: $(OUT)/%/$$*.mog
 
 # Polygons take the thesis's filter chain; the other kinds go straight to
 # mog2rad (section 5.2.1).
-$(OUT)/%/geometry.rad: $(OUT)/%/parts.list $(MATERIALS)
+# The library's definitions of just the codes the model uses (thesis 5.2.2
+# step 2), pictures and bumps included; their files are found along RAYPATH.
+$(OUT)/%/materials.rad: $(OUT)/%/$$*.mog
+	$(BIN)/radlib resolve --mog $< -o $@
+
+$(OUT)/%/geometry.rad: $(OUT)/%/parts.list $(OUT)/%/materials.rad
 	@: > $@.tmp
 	@for f in $$(cat $<); do \
 	  case $$f in \
-	    *_polygons.mog) $(BIN)/mogpunch $$f | $(BIN)/mogtri | $(BIN)/mogshare | $(BIN)/mog2rad -M $(MATERIALS) ;; \
-	    *) $(BIN)/mog2rad -M $(MATERIALS) $$f ;; \
+	    *_polygons.mog) $(BIN)/mogpunch $$f | $(BIN)/mogtri | $(BIN)/mogshare | $(BIN)/mog2rad -M $(OUT)/$*/materials.rad ;; \
+	    *) $(BIN)/mog2rad -M $(OUT)/$*/materials.rad $$f ;; \
 	  esac > $${f%.mog}.rad || exit 1; \
 	  cat $${f%.mog}.rad >> $@.tmp; \
 	done
 	@mv $@.tmp $@
 	@echo "geometry: $@"
 
-$(OUT)/%/scene.rad: $(MATERIALS) $(OUT)/%/geometry.rad
+$(OUT)/%/scene.rad: $(OUT)/%/materials.rad $(OUT)/%/geometry.rad
 	cat $^ > $@
 
 $(OUT)/%/sky.rad:
