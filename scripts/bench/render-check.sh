@@ -3,14 +3,14 @@
 # the sunlit room against the checked-in rtrace references. Prints the RMS
 # relative difference per scene; exits 1 if any exceeds 2 %.
 #   scripts/bench/render-check.sh [radtrace options]   (default: -ab 8 -ad 4096)
-# Needs: cargo build --release -p render
+# Needs: cargo build --release -p radtrace
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
 py=$root/.venv/lib/python3.11/site-packages/pyradiance
 export RAYPATH=".:$py/lib:$root/libraries"
 radtrace=${RADTRACE:-${CARGO_TARGET_DIR:-$root/target}/release/radtrace}
 opts=${*:-"-ab 8 -ad 4096"}
-cd "$root/crates/render/tests/data"
+cd "$root/crates/radtrace/tests/data"
 status=0
 for scene in testroom sunroom; do
     start=$(date +%s.%N)

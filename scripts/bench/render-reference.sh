@@ -1,6 +1,6 @@
 #!/bin/sh
 # Makes the converged rtrace references the render crate's comparison tests
-# read (crates/render/tests/data/*.ref). Slow (minutes): run once, check in.
+# read (crates/radtrace/tests/data/*.ref). Slow (minutes): run once, check in.
 #   scripts/bench/render-reference.sh [scene...]     (default: testroom sunroom)
 #   RTRACE_OPTS='-ab 6 ...' sets the rtrace options.
 # Each .ref holds the exact command on its '#' lines, then one illuminance in
@@ -10,7 +10,7 @@ root=$(cd "$(dirname "$0")/../.." && pwd)
 py=$root/.venv/lib/python3.11/site-packages/pyradiance
 export PATH="$py/bin:$PATH"
 export RAYPATH=".:$py/lib"
-data=$root/crates/render/tests/data
+data=$root/crates/radtrace/tests/data
 # No irradiance cache (-aa 0): rtrace's unbiased estimate, with -ad 131072
 # hemisphere samples at the first bounce (a standard error of about 0.6 %
 # per sensor for the test room), paths below. The cached alternative

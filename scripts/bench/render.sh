@@ -5,14 +5,14 @@
 # made by scripts/bench/render-reference.sh).
 #   scripts/bench/render.sh [SCENE]          (default: testroom)
 # Settings can be overridden: RTRACE_SETTINGS / RADTRACE_SETTINGS, one per
-# line. Needs a release build: cargo build --release -p render.
+# line. Needs a release build: cargo build --release -p radtrace.
 set -eu
 root=$(cd "$(dirname "$0")/../.." && pwd)
 py=$root/.venv/lib/python3.11/site-packages/pyradiance
 export PATH="$py/bin:$PATH"
 export RAYPATH=".:$py/lib"
 scene=${1:-testroom}
-data=$root/crates/render/tests/data
+data=$root/crates/radtrace/tests/data
 radtrace=${RADTRACE:-${CARGO_TARGET_DIR:-$root/target}/release/radtrace}
 ref=$data/$scene.ref
 [ -f "$ref" ] || { echo "render.sh: $ref missing: run scripts/bench/render-reference.sh" >&2; exit 1; }

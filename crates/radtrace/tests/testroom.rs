@@ -9,8 +9,8 @@
 //! reference about 0.6 %: the RMS over 16 sensors should be near 1.6 %, and
 //! 3 % allows for a bad draw; no single sensor may be off by 6 % (3.7 sigma).
 
-use render::run::{self, Config, Quantity};
-use render::trace::Options;
+use radtrace::run::{self, Config, Quantity};
+use radtrace::trace::Options;
 use std::path::PathBuf;
 
 fn data(name: &str) -> PathBuf {

@@ -3,8 +3,8 @@
 
 #![allow(dead_code)]
 
-use render::run::{self, Config, Quantity};
-use render::trace::Options;
+use radtrace::run::{self, Config, Quantity};
+use radtrace::trace::Options;
 use std::path::Path;
 
 /// Our values for `rays` on `scene` (written to `dir/scene.rad`).

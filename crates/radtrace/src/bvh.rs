@@ -44,6 +44,7 @@ impl Bvh {
         b
     }
 
+    /// Has it no surfaces?
     pub fn is_empty(&self) -> bool {
         self.nodes.is_empty()
     }

@@ -3,9 +3,9 @@
 //! noise of the estimator it checks.
 
 use glam::DVec3;
-use render::scene::{self, Scene};
-use render::shading::PatternFiles;
-use render::trace::{Options, Tracer};
+use radtrace::scene::{self, Scene};
+use radtrace::shading::PatternFiles;
+use radtrace::trace::{Options, Tracer};
 use std::f64::consts::PI;
 
 fn scene(text: &str) -> Scene {
@@ -14,7 +14,7 @@ fn scene(text: &str) -> Scene {
 }
 
 fn lum(v: DVec3) -> f64 {
-    render::run::lux(v) / 179.0
+    radtrace::run::lux(v) / 179.0
 }
 
 #[test]
@@ -165,19 +165,19 @@ fn results_do_not_depend_on_the_thread_count() {
         .collect();
     let mut outs = Vec::new();
     for threads in [1, 2, 3] {
-        let cfg = render::run::Config {
+        let cfg = radtrace::run::Config {
             files: vec![f.clone()],
             options: Options {
                 ab: 2,
                 ad: 16,
                 ..Options::default()
             },
-            quantity: render::run::Quantity::Irradiance,
+            quantity: radtrace::run::Quantity::Irradiance,
             chunk: 7,
             threads: Some(threads),
         };
         let mut out = Vec::new();
-        render::run::run(&cfg, &mut rays.as_bytes(), "rays", &mut out).unwrap();
+        radtrace::run::run(&cfg, &mut rays.as_bytes(), "rays", &mut out).unwrap();
         outs.push(String::from_utf8(out).unwrap());
     }
     assert_eq!(outs[0].lines().count(), 40);

@@ -12,23 +12,29 @@ use glam::DVec3;
 /// A ray: origin and unit direction.
 #[derive(Debug, Clone, Copy)]
 pub struct Ray {
+    /// Origin.
     pub org: DVec3,
+    /// Unit direction.
     pub dir: DVec3,
 }
 
 /// Axis-aligned box.
 #[derive(Debug, Clone, Copy)]
 pub struct Aabb {
+    /// Lowest corner.
     pub lo: DVec3,
+    /// Highest corner.
     pub hi: DVec3,
 }
 
 impl Aabb {
+    /// The empty box (the identity of `union`).
     pub const EMPTY: Aabb = Aabb {
         lo: DVec3::splat(f64::INFINITY),
         hi: DVec3::splat(f64::NEG_INFINITY),
     };
 
+    /// The smallest box holding both.
     pub fn union(self, o: Aabb) -> Aabb {
         Aabb {
             lo: self.lo.min(o.lo),
@@ -36,6 +42,7 @@ impl Aabb {
         }
     }
 
+    /// The smallest box holding this one and `p`.
     pub fn with_point(self, p: DVec3) -> Aabb {
         Aabb {
             lo: self.lo.min(p),
@@ -43,10 +50,12 @@ impl Aabb {
         }
     }
 
+    /// The centre point.
     pub fn centre(&self) -> DVec3 {
         (self.lo + self.hi) * 0.5
     }
 
+    /// Surface area (the BVH's cost measure).
     pub fn area(&self) -> f64 {
         let d = (self.hi - self.lo).max(DVec3::ZERO);
         2.0 * (d.x * d.y + d.y * d.z + d.z * d.x)
@@ -72,25 +81,39 @@ impl Aabb {
 /// A surface shape.
 #[derive(Debug, Clone)]
 pub enum Shape {
+    /// polygon.
     Polygon(Polygon),
     /// `inward` for bubble.
     Sphere {
+        /// Centre.
         centre: DVec3,
+        /// Radius.
         radius: f64,
+        /// Normals point inward (bubble).
         inward: bool,
     },
     /// Cylinder, tube, cone and cup; `r0`/`r1` are the end radii.
     Cone {
+        /// Centre of the first end.
         p0: DVec3,
+        /// Centre of the second end.
         p1: DVec3,
+        /// Radius at `p0` (for a cone).
         r0: f64,
+        /// Radius at `p1`.
         r1: f64,
+        /// Normals point inward (tube, cup).
         inward: bool,
     },
+    /// ring: a disc with a hole, or a disc (`r0` 0).
     Ring {
+        /// Centre.
         centre: DVec3,
+        /// Unit normal (front side).
         normal: DVec3,
+        /// Inner radius.
         r0: f64,
+        /// Outer radius.
         r1: f64,
     },
 }
@@ -99,9 +122,13 @@ pub enum Shape {
 /// an ear-clipped triangulation for area sampling.
 #[derive(Debug, Clone)]
 pub struct Polygon {
+    /// The vertices, in order.
     pub verts: Vec<DVec3>,
+    /// Unit normal (Newell's, right-handed with the vertex order).
     pub normal: DVec3,
+    /// Plane offset: `normal . p == offset` on the plane.
     pub offset: f64,
+    /// Area.
     pub area: f64,
     /// The two axes kept when projecting to 2-D (drop the normal's largest).
     axes: (usize, usize),
@@ -113,20 +140,25 @@ pub struct Polygon {
 /// What was wrong with a shape's arguments (the caller adds the location).
 #[derive(Debug, Clone, PartialEq)]
 pub enum ShapeError {
+    /// Wrong argument count or value.
     Args(String),
+    /// A surface of no area (skipped with a warning).
     Degenerate(String),
 }
 
 /// A ray-surface hit before shading.
 #[derive(Debug, Clone, Copy)]
 pub struct GeomHit {
+    /// Distance along the ray.
     pub t: f64,
+    /// The hit point.
     pub point: DVec3,
     /// Outward (front) unit normal.
     pub normal: DVec3,
 }
 
 impl Polygon {
+    /// The polygon through `verts` (at least three, not all on a line).
     pub fn new(verts: Vec<DVec3>) -> Result<Polygon, ShapeError> {
         // Newell's method: robust for any planar (even concave) outline.
         let n = verts.len();
@@ -359,10 +391,12 @@ impl Shape {
         }
     }
 
+    /// Is it planar (a ray leaving it cannot hit it again)?
     pub fn is_flat(&self) -> bool {
         matches!(self, Shape::Polygon(_) | Shape::Ring { .. })
     }
 
+    /// Its bounding box.
     pub fn bounds(&self) -> Aabb {
         match self {
             Shape::Polygon(p) => p.verts.iter().fold(Aabb::EMPTY, |b, &v| b.with_point(v)),
@@ -526,6 +560,7 @@ impl Shape {
         }
     }
 
+    /// Its area.
     pub fn area(&self) -> f64 {
         match self {
             Shape::Polygon(p) => p.area,

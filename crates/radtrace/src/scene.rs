@@ -20,20 +20,39 @@ use std::sync::Arc;
 /// Values below this are zero (Radiance's FTINY).
 pub const FTINY: f64 = 1e-6;
 
-/// A located scene error.
-#[derive(Debug, Clone)]
-pub struct SceneError(pub String);
+/// A scene the renderer cannot build, located at the primitive (or, for
+/// a pattern's function file, at the place in that file); displays as
+/// `file:line:col: message`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneError {
+    /// Where.
+    pub loc: Loc,
+    /// What (lowercase, names the primitive and its type).
+    pub message: String,
+}
 
 impl fmt::Display for SceneError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.0)
+        write!(f, "{}: {}", self.loc, self.message)
     }
 }
 
 impl std::error::Error for SceneError {}
 
+impl From<shading::PatternError> for SceneError {
+    fn from(e: shading::PatternError) -> Self {
+        SceneError {
+            loc: e.loc,
+            message: e.message,
+        }
+    }
+}
+
 fn located(loc: &Loc, msg: impl fmt::Display) -> SceneError {
-    SceneError(format!("{loc}: {msg}"))
+    SceneError {
+        loc: loc.clone(),
+        message: msg.to_string(),
+    }
 }
 
 /// An alternate material (illum and mirror's string argument).
@@ -43,58 +62,92 @@ pub enum Alt {
     None,
     /// `void`: transparent when passed.
     Void,
+    /// Another material (index into [`Scene::materials`]).
     Mat(u32),
 }
 
 #[derive(Debug, Clone)]
+/// A material as the tracer uses it, arguments decoded (Radiance's
+/// meaning and names).
 pub enum MatKind {
     /// plastic and metal: colour, specularity, roughness.
     Normal {
+        /// metal (specular colour is the material's) rather than plastic.
         metal: bool,
+        /// Diffuse colour.
         color: DVec3,
+        /// Specularity.
         spec: f64,
+        /// Roughness (RMS slope).
         rough: f64,
     },
+    /// trans: plastic that also transmits.
     Trans {
+        /// Colour.
         color: DVec3,
+        /// Specularity.
         spec: f64,
+        /// Roughness.
         rough: f64,
+        /// Transmissivity (of what is not reflected specularly).
         trans: f64,
+        /// Transmitted specularity (of what is transmitted).
         tspec: f64,
     },
+    /// glass: thin glass of transmissivity `color` at normal incidence.
     Glass {
+        /// Transmissivity per channel.
         color: DVec3,
+        /// Index of refraction (1.52 if not given).
         rindex: f64,
     },
     /// Colour is transmission per unit length; `nratio` is the index at
     /// Radiance's 550 nm.
     Dielectric {
+        /// Transmission per unit length.
         color: DVec3,
+        /// Index of refraction.
         nratio: f64,
     },
+    /// mirror.
     Mirror {
+        /// Reflectance per channel.
         color: DVec3,
+        /// What rays other than reflections see (the string argument).
         alt: Alt,
     },
+    /// light.
     Light {
+        /// Radiance emitted.
         color: DVec3,
     },
+    /// glow: emits, and lights only within `radius` (0: not a source).
     Glow {
+        /// Radiance emitted.
         color: DVec3,
+        /// Radius of influence (negative: ignored by the direct calculation).
         radius: f64,
     },
+    /// illum: a secondary source, seen as its alternate.
     Illum {
+        /// Radiance emitted.
         color: DVec3,
+        /// What non-shadow rays see.
         alt: Alt,
     },
+    /// spotlight.
     Spot {
+        /// Radiance emitted.
         color: DVec3,
+        /// Cosine of half the cone angle.
         cos_half: f64,
+        /// Unit direction of the cone's axis.
         aim: DVec3,
     },
 }
 
 impl MatKind {
+    /// Is it a light-emitting material?
     pub fn is_light(&self) -> bool {
         matches!(
             self,
@@ -106,30 +159,43 @@ impl MatKind {
     }
 }
 
+/// A built material and its pattern chain.
 pub struct Material {
+    /// Type and arguments.
     pub kind: MatKind,
     /// Patterns in the order Radiance applies them.
     pub patterns: Vec<Arc<dyn Apply>>,
+    /// The material's name.
     pub ident: String,
+    /// Where it is defined.
     pub loc: Loc,
 }
 
+/// A surface and its material.
 pub struct Surface {
+    /// Geometry.
     pub shape: Shape,
+    /// Index into [`Scene::materials`].
     pub mat: u32,
+    /// The surface's name.
     pub ident: String,
+    /// Where it is defined.
     pub loc: Loc,
 }
 
 /// A `source` primitive: a direction and a cone of directions.
 pub struct Distant {
+    /// Unit direction towards the source.
     pub dir: DVec3,
     /// Solid angle (sr), 2 pi (1 - cos(angle/2)).
     pub omega: f64,
+    /// Cosine of half the source's angle.
     pub cos_half: f64,
+    /// Index into [`Scene::materials`].
     pub mat: u32,
     /// Sampled by shadow rays (light, illum, spotlight); glows are not.
     pub sampled: bool,
+    /// The source's name.
     pub ident: String,
 }
 
@@ -153,7 +219,9 @@ pub struct VirtualSource {
     pub mirror: u32,
     /// The mirror's plane: front unit normal and `normal . x` on it.
     pub normal: DVec3,
+    /// Plane offset.
     pub offset: f64,
+    /// What this is the image of.
     pub parent: Parent,
     /// Mirrors between the real source and a point lit by this one.
     pub relays: u32,
@@ -181,16 +249,23 @@ const NOT_PLANAR: &str = "has no virtual light sources (only planar mirrors rela
 
 /// A local light source for the direct calculation.
 pub struct LocalSource {
+    /// Index into [`Scene::surfaces`].
     pub surface: u32,
     /// Glow radius of influence (infinite for light/illum/spotlight).
     pub prox: f64,
 }
 
+/// A scene ready to trace.
 pub struct Scene {
+    /// Every surface, in input order.
     pub surfaces: Vec<Surface>,
+    /// Every material a surface uses.
     pub materials: Vec<Material>,
+    /// Distant sources (`source` primitives).
     pub distant: Vec<Distant>,
+    /// Local light sources.
     pub sources: Vec<LocalSource>,
+    /// Bounding volume hierarchy over the surfaces.
     pub bvh: Bvh,
     /// Counted, located warnings (degenerate surfaces skipped, ...).
     pub warnings: Vec<String>,
@@ -597,8 +672,7 @@ impl Builder<'_> {
             return Ok(p.clone());
         }
         let prim = &self.prims[self.nodes[node].src];
-        let built: Arc<dyn Apply> =
-            Arc::from(shading::build(prim, self.files).map_err(SceneError)?);
+        let built: Arc<dyn Apply> = Arc::from(shading::build(prim, self.files)?);
         self.patterns.insert(node, built.clone());
         Ok(built)
     }
@@ -812,7 +886,7 @@ mod tests {
     use super::*;
 
     fn scene(text: &str) -> Result<Scene, SceneError> {
-        let prims = radscene::parse_str(text, "s.rad").map_err(|e| SceneError(e.to_string()))?;
+        let prims = radscene::parse_str(text, "s.rad").map_err(|e| located(&e.loc, e.message))?;
         build(&prims, &PatternFiles::with_path(vec![]))
     }
 

@@ -2,6 +2,7 @@
 //! state), so that a ray's samples depend only on (seed, ray index) and not
 //! on which thread traced it.
 
+/// One ray's random stream.
 pub struct Rng {
     s: [u64; 4],
 }
@@ -29,6 +30,18 @@ impl Rng {
         }
     }
 
+    /// The stream for sample `sample` of pixel (or sensor point) `pixel`:
+    /// sample 0 is [`Rng::new`]`(seed, pixel)`, so a one-sample run and a
+    /// point run draw the same numbers; later samples get their own seeds.
+    pub fn for_sample(seed: u64, pixel: u64, sample: u32) -> Rng {
+        if sample == 0 {
+            return Rng::new(seed, pixel);
+        }
+        let mut x = u64::from(sample) ^ 0x5851_F42D_4C95_7F2D;
+        Rng::new(seed ^ splitmix(&mut x), pixel)
+    }
+
+    /// The next 64 random bits.
     pub fn next_u64(&mut self) -> u64 {
         let s = &mut self.s;
         let r = s[0].wrapping_add(s[3]).rotate_left(23).wrapping_add(s[0]);
@@ -68,6 +81,13 @@ mod tests {
         };
         assert_eq!(a, b);
         assert_ne!(a, c);
+        let first = |mut r: Rng| r.next_u64();
+        assert_eq!(first(Rng::for_sample(1, 5, 0)), a[0]);
+        assert_ne!(first(Rng::for_sample(1, 5, 1)), a[0]);
+        assert_ne!(
+            first(Rng::for_sample(1, 5, 1)),
+            first(Rng::for_sample(1, 5, 2))
+        );
         let mut r = Rng::new(0, 0);
         let mean = (0..100_000).map(|_| r.next_f64()).sum::<f64>() / 100_000.0;
         assert!((mean - 0.5).abs() < 0.005, "{mean}");

@@ -5,8 +5,8 @@
 //! material formulas themselves are checked: plastic, metal and trans with
 //! the Gaussian specular lobe, glass, dielectric, mirror, trans shadows.
 
-use render::run::Quantity;
-use render::trace::Options;
+use radtrace::run::Quantity;
+use radtrace::trace::Options;
 
 mod common;
 

@@ -4,8 +4,8 @@
 //! both (`-ab 0`, the sun aimed at its centre), so the tolerance is 1 %.
 
 use glam::DVec3;
-use render::run::Quantity;
-use render::trace::Options;
+use radtrace::run::Quantity;
+use radtrace::trace::Options;
 use std::path::Path;
 
 mod common;

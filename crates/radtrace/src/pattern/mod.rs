@@ -19,9 +19,9 @@
 mod xform;
 
 use std::cell::RefCell;
-use std::collections::{BTreeMap, HashMap};
+use std::collections::{BTreeMap, BTreeSet, HashMap};
 use std::fmt;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::{Arc, Mutex};
 
 use glam::DVec3;
@@ -43,6 +43,7 @@ pub struct HitInfo {
     pub dist: f64,
     /// Rdot = -D.N.
     pub rdot: f64,
+    /// Ray depth (reflections so far).
     pub depth: u32,
     /// Local (u, v) coordinates (`Lu`, `Lv`), where the surface has them.
     pub uv: Option<[f64; 2]>,
@@ -67,14 +68,29 @@ impl Default for Shading {
 }
 
 /// A located pattern failure; displays as `file:line:col: message`.
+///
+/// `loc` is the place in the function file when the fault is there (a
+/// syntax error in a `.cal` file), else the pattern primitive's place.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PatternError {
+    /// Where: a function file's `file:line:col`, or the primitive's.
+    pub loc: radscene::Loc,
+    /// What went wrong (lowercase, names the primitive).
     pub message: String,
 }
 
 impl fmt::Display for PatternError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.message)
+        write!(f, "{}: {}", self.loc, self.message)
+    }
+}
+
+/// A radcal location as a scene location (the same three fields).
+fn scene_loc(l: &radcal::Loc) -> radscene::Loc {
+    radscene::Loc {
+        file: l.file.clone(),
+        line: l.line,
+        col: l.col,
     }
 }
 
@@ -99,31 +115,26 @@ pub trait Pattern: Send + Sync {
 pub struct Files {
     path: Vec<PathBuf>,
     session: Mutex<Option<Session>>,
+    /// Bundled function files already read into the session.
+    bundled_loaded: Mutex<BTreeSet<String>>,
     data: Mutex<HashMap<String, Arc<DataArray>>>,
     pictures: Mutex<HashMap<String, Arc<DataArray>>>,
 }
 
 /// Radiance's default library path when RAYPATH is not set.
 const DEFAULT_RAYPATH: &str = ".:/usr/local/lib/ray";
-/// The workspace's `libraries/`, where this crate was built from.
-const BUNDLED_LIBRARIES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../libraries");
 
 impl Files {
     /// The library path from `RAYPATH` (colon separated, as Radiance
     /// reads it), or Radiance's default `.:/usr/local/lib/ray`.
     ///
-    /// Without RAYPATH, the toolchain's own `libraries/` (our skybright.cal
-    /// and perezlum.cal) follows Radiance's default, so the skies genrad
-    /// writes render with no Radiance install and no setting. A RAYPATH set
-    /// by the user is taken as it is, as Radiance takes it.
+    /// After the path come the toolchain's own function files
+    /// ([`crate::libraries`]: our skybright.cal and perezlum.cal), compiled
+    /// into the program, so the skies genrad writes render with no Radiance
+    /// install, no setting and no source tree. A file of the same name on
+    /// the path wins, as a user's own copy should.
     pub fn from_env() -> Files {
-        let rp = match std::env::var("RAYPATH") {
-            Ok(rp) => rp,
-            Err(_) if Path::new(BUNDLED_LIBRARIES).is_dir() => {
-                format!("{DEFAULT_RAYPATH}:{BUNDLED_LIBRARIES}")
-            }
-            Err(_) => DEFAULT_RAYPATH.to_string(),
-        };
+        let rp = std::env::var("RAYPATH").unwrap_or_else(|_| DEFAULT_RAYPATH.to_string());
         Files::with_path(
             rp.split(':')
                 .map(|d| {
@@ -142,6 +153,7 @@ impl Files {
         Files {
             path: dirs,
             session: Mutex::new(None),
+            bundled_loaded: Mutex::new(BTreeSet::new()),
             data: Mutex::new(HashMap::new()),
             pictures: Mutex::new(HashMap::new()),
         }
@@ -149,16 +161,40 @@ impl Files {
 
     fn with_session<R>(
         &self,
-        f: impl FnOnce(&mut Session) -> Result<R, String>,
-    ) -> Result<R, String> {
+        f: impl FnOnce(&mut Session) -> Result<R, radcal::Error>,
+    ) -> Result<R, radcal::Error> {
         let mut guard = self.session.lock().unwrap_or_else(|e| e.into_inner());
         if guard.is_none() {
-            *guard = Some(Session::new(self.path.clone()).map_err(|e| e.to_string())?);
+            *guard = Some(Session::new(self.path.clone())?);
         }
         match guard.as_mut() {
             Some(s) => f(s),
-            None => Err("internal: no function session".to_string()),
+            None => Err(radcal::Error {
+                loc: None,
+                message: "internal: no function session".to_string(),
+            }),
         }
+    }
+
+    /// `Session::use_file`, falling back on the bundled copy of a file
+    /// the library path does not have.
+    fn use_file(&self, s: &mut Session, file: &str) -> Result<Context, radcal::Error> {
+        if file == "." || s.find(file).is_some() {
+            return s.use_file(file);
+        }
+        let Some(text) = crate::libraries::bundled(file) else {
+            return s.use_file(file); // its "cannot find" error
+        };
+        let ctx = Context::for_file(file);
+        let mut loaded = self
+            .bundled_loaded
+            .lock()
+            .unwrap_or_else(|e| e.into_inner());
+        if !loaded.contains(file) {
+            s.load_str(text, &format!("<bundled>/{file}"), &ctx)?;
+            loaded.insert(file.to_string());
+        }
+        Ok(ctx)
     }
 
     fn data(&self, name: &str) -> Result<Arc<DataArray>, String> {
@@ -254,6 +290,9 @@ struct CalPattern {
     inv: Xf,
     /// World from pattern coordinates, for texture perturbations (`fxp`).
     fwd: Xf,
+    /// The primitive's place, for every message about it.
+    loc: radscene::Loc,
+    /// `type 'name'` of the primitive.
     what: String,
     /// Compile-time warnings (an argument too many), shown with the faults.
     notes: Vec<String>,
@@ -335,6 +374,7 @@ enum Outcome {
 impl CalPattern {
     fn fail(&self, e: impl fmt::Display) -> PatternError {
         PatternError {
+            loc: self.loc.clone(),
             message: format!("{}: {e}", self.what),
         }
     }
@@ -455,7 +495,8 @@ impl Pattern for CalPattern {
         let mut out = self.notes.clone();
         out.extend(f.iter().map(|(w, n)| {
             format!(
-                "{}: {w}, {n} time{}",
+                "{}: {}: {w}, {n} time{}",
+                self.loc,
                 self.what,
                 if *n == 1 { "" } else { "s" }
             )
@@ -494,8 +535,9 @@ fn min_sargs(ptype: &str) -> Option<(usize, &'static str)> {
 /// pictures are read (once per [`Files`]) now, so every input error is
 /// reported here, located at the primitive.
 pub fn build(prim: &radscene::Primitive, files: &Files) -> Result<Box<dyn Pattern>, PatternError> {
-    let what = format!("{}: {} '{}'", prim.loc, prim.ptype, prim.ident);
+    let what = format!("{} '{}'", prim.ptype, prim.ident);
     let err = |m: String| PatternError {
+        loc: prim.loc.clone(),
         message: format!("{what}: {m}"),
     };
     let Some((need, roles)) = min_sargs(&prim.ptype) else {
@@ -583,20 +625,15 @@ pub fn build(prim: &radscene::Primitive, files: &Files) -> Result<Box<dyn Patter
 
     let (prog, arity, notes) = files
         .with_session(|s| {
-            let ctx: Context = s.use_file(&sa[file_ix]).map_err(|e| e.to_string())?;
+            let ctx: Context = files.use_file(s, &sa[file_ix])?;
             let mut entries: Vec<Entry> = Vec::new();
             for &i in &exprs {
-                entries.push(
-                    s.parse_expr(&sa[i], &ctx, &origin)
-                        .map_err(|e| e.to_string())?,
-                );
+                entries.push(s.parse_expr(&sa[i], &ctx, &origin)?);
             }
             for &i in &funcs {
                 entries.push(s.func_entry(&sa[i], &ctx, &origin));
             }
-            let (prog, warnings) = s
-                .compile_for_args(&entries, &prim.rargs)
-                .map_err(|e| e.to_string())?;
+            let (prog, warnings) = s.compile_for_args(&entries, &prim.rargs)?;
             let arity: Vec<usize> = (0..funcs.len())
                 .map(|k| prog.arity(exprs.len() + k))
                 .collect();
@@ -608,8 +645,11 @@ pub fn build(prim: &radscene::Primitive, files: &Files) -> Result<Box<dyn Patter
             );
             Ok((prog, arity, notes))
         })
-        .map_err(|m| PatternError {
-            message: format!("{m} (in {} '{}')", prim.ptype, prim.ident),
+        .map_err(|e| PatternError {
+            // Located in the function file (or the primitive's string
+            // argument) where radcal knows the place, else at the primitive.
+            loc: e.loc.as_ref().map_or_else(|| prim.loc.clone(), scene_loc),
+            message: format!("{} (in {} '{}')", e.message, prim.ptype, prim.ident),
         })?;
 
     let nargs = |k: usize| -> usize {
@@ -635,6 +675,7 @@ pub fn build(prim: &radscene::Primitive, files: &Files) -> Result<Box<dyn Patter
         args: prim.rargs.clone(),
         inv,
         fwd,
+        loc: prim.loc.clone(),
         what,
         notes,
         faults: Mutex::new(BTreeMap::new()),

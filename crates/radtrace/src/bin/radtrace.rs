@@ -3,8 +3,9 @@
 
 use clap::Parser;
 use cliutil::{Failure, Output, Warnings};
-use render::run::{Config, Quantity, RunError};
-use render::trace::Options;
+use radtrace::run::{Config, Quantity};
+use radtrace::trace::Options;
+use radtrace::Error;
 use std::ffi::OsString;
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -206,14 +207,13 @@ fn body(args: Args) -> Result<(), Failure> {
         use std::io::Write;
         writeln!(out, "{}", cliutil::provenance_line("radtrace"))?;
     }
-    let files = render::shading::PatternFiles::from_env();
-    let mut scene = render::run::load(&cfg.files, &files).map_err(run_failure)?;
-    scene.set_relays(args.dr);
-    for w in &scene.warnings {
+    let renderer = radtrace::run::load(&cfg.files, &cfg.options).map_err(run_failure)?;
+    for w in &renderer.scene().warnings {
         warnings.warn("scene", w)?;
     }
-    let stats = render::run::trace_stream(&scene, &cfg, &mut input, &name, &mut out)
-        .map_err(run_failure)?;
+    let stats =
+        radtrace::run::trace_stream(&renderer, &cfg, &mut input, &name, &mut out, &mut |_| {})
+            .map_err(run_failure)?;
     for w in &stats.warnings {
         warnings.warn("pattern", w)?;
     }
@@ -221,10 +221,10 @@ fn body(args: Args) -> Result<(), Failure> {
     out.finish()
 }
 
-fn run_failure(e: RunError) -> Failure {
+fn run_failure(e: Error) -> Failure {
     match e {
-        RunError::Input(m) => Failure::Input(m),
-        RunError::Io(e) => Failure::from(e),
+        Error::Io(e) => Failure::from(e),
+        e => Failure::Input(e.to_string()),
     }
 }
 
