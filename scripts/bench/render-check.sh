@@ -14,7 +14,7 @@ cd "$root/crates/radtrace/tests/data"
 status=0
 for scene in testroom sunroom; do
     start=$(date +%s.%N)
-    "$radtrace" --lux $opts "$scene.rad" < "$scene.pts" > "/tmp/render-check-$$.txt"
+    "$radtrace" -h --lux $opts "$scene.rad" < "$scene.pts" > "/tmp/render-check-$$.txt"
     end=$(date +%s.%N)
     grep -v '^#' "$scene.ref" | paste "/tmp/render-check-$$.txt" - |
         awk -v s="$scene" -v t="$(echo "$end - $start" | bc)" -v o="$opts" '

@@ -50,7 +50,7 @@ done
 -ab 8 -ad 4096 --no-portals}"
 echo "$RADTRACE_SETTINGS" | while read -r opts; do
     [ -n "$opts" ] || continue
-    t=$(timed sh -c "'$radtrace' --lux $opts '$scene.rad' < '$scene.pts' > '$tmp/out'")
+    t=$(timed sh -c "'$radtrace' -h --lux $opts '$scene.rad' < '$scene.pts' > '$tmp/out'")
     set -- $t
     echo "| radtrace | $opts | $1 | $2 | $(rms "$tmp/out") |"
 done

@@ -10,6 +10,7 @@ use radscene::Loc;
 use rayon::prelude::*;
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
+use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Arc;
 
 /// What to compute for each input ray.
@@ -47,13 +48,15 @@ pub struct Stats {
     pub warnings: Vec<String>,
 }
 
-/// How far a run has gone, reported after each chunk.
+/// How far a run has gone, reported after each ray (from the worker
+/// threads, so the callback must be cheap and `Sync`).
 #[derive(Debug, Clone, Copy)]
 pub struct Progress {
     /// Rays traced so far.
     pub rays: u64,
-    /// Input bytes consumed so far (against the input's size, when it is
-    /// a file, this gives the fraction done).
+    /// Input bytes of the rays traced so far (interpolated within a
+    /// chunk); against the input's size, when it is a file, this gives the
+    /// fraction done.
     pub bytes: u64,
 }
 
@@ -72,7 +75,7 @@ pub fn run(
     out: &mut dyn Write,
 ) -> Result<Stats, Error> {
     let r = load(&cfg.files, &cfg.options)?;
-    let mut stats = trace_stream(&r, cfg, input, input_name, out, &mut |_| {})?;
+    let mut stats = trace_stream(&r, cfg, input, input_name, out, &|_| {})?;
     let mut w = r.scene().warnings.clone();
     w.append(&mut stats.warnings);
     stats.warnings = w;
@@ -80,7 +83,7 @@ pub fn run(
 }
 
 /// Traces every ray read from `input` through a built renderer and writes
-/// one line per ray, calling `progress` after each chunk; the warnings
+/// one line per ray, calling `progress` after each ray; the warnings
 /// returned are the patterns' (compute errors), the scene's own are in
 /// [`crate::scene::Scene::warnings`]. Ray `i` (from 0, in input order) uses
 /// random stream `i`, whatever the thread count.
@@ -90,7 +93,7 @@ pub fn trace_stream(
     input: &mut dyn BufRead,
     input_name: &str,
     out: &mut dyn Write,
-    progress: &mut dyn FnMut(Progress),
+    progress: &(dyn Fn(Progress) + Sync),
 ) -> Result<Stats, Error> {
     let mut stats = Stats::default();
     let pool = rayon::ThreadPoolBuilder::new()
@@ -103,9 +106,11 @@ pub fn trace_stream(
     let mut line = String::new();
     let mut lineno = 0u32;
     let mut bytes = 0u64;
+    let done = AtomicU64::new(0);
     let mut text = String::with_capacity(chunk * 40);
     loop {
         rays.clear();
+        let chunk_start = bytes;
         let mut eof = false;
         while rays.len() < chunk {
             line.clear();
@@ -122,14 +127,24 @@ pub fn trace_stream(
         }
         if !rays.is_empty() {
             let base = stats.rays;
+            let (n, span) = (rays.len() as f64, (bytes - chunk_start) as f64);
             let results: Vec<Result<DVec3, Error>> = pool.install(|| {
                 rays.par_iter()
                     .enumerate()
-                    .map(|(i, &(o, d))| match cfg.quantity {
-                        Quantity::Radiance => r.radiance(o, d, base + i as u64, 0),
-                        Quantity::Irradiance | Quantity::Lux => {
-                            r.irradiance(o, d, base + i as u64, 0)
-                        }
+                    .map(|(i, &(o, d))| {
+                        let v = match cfg.quantity {
+                            Quantity::Radiance => r.radiance(o, d, base + i as u64, 0),
+                            Quantity::Irradiance | Quantity::Lux => {
+                                r.irradiance(o, d, base + i as u64, 0)
+                            }
+                        };
+                        let k = done.fetch_add(1, Ordering::Relaxed) + 1;
+                        let in_chunk = (k - base) as f64;
+                        progress(Progress {
+                            rays: k,
+                            bytes: chunk_start + (span * in_chunk / n) as u64,
+                        });
+                        v
                     })
                     .collect()
             });
@@ -139,10 +154,6 @@ pub fn trace_stream(
             }
             out.write_all(text.as_bytes())?;
             stats.rays += rays.len() as u64;
-            progress(Progress {
-                rays: stats.rays,
-                bytes,
-            });
         }
         if eof {
             break;

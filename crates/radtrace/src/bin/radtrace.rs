@@ -1,5 +1,5 @@
 //! radtrace: irradiance and radiance from Radiance scene files, like
-//! `rtrace -h` without the octree step.
+//! `rtrace` without the octree step.
 
 use clap::Parser;
 use cliutil::{Failure, Output, Warnings};
@@ -7,6 +7,7 @@ use radtrace::run::{Config, Quantity};
 use radtrace::trace::Options;
 use radtrace::Error;
 use std::ffi::OsString;
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -19,10 +20,19 @@ use std::process::ExitCode;
 /// The scene files are read in order, `!command` lines run as Radiance runs
 /// them; no octree is needed. Options are spelt as rtrace's (-ab, -ad, -lw,
 /// -lr, -av, -ds, -dj, -dr, -st, -I, -h), so `rtrace -h -I -ab 2 scene.oct` becomes
-/// `radtrace -I -ab 2 scene.rad`. Diffuse interreflection is sampled without
-/// an irradiance cache, so -aa, -ar and -as are accepted and have no effect.
+/// `radtrace -h -I -ab 2 scene.rad`. As rtrace, the output starts with a
+/// Radiance header (`#?RADIANCE`, the command, `NCOMP=`, `FORMAT=ascii`, a
+/// blank line) unless -h turns it off. Diffuse interreflection is sampled
+/// without an irradiance cache, so -aa, -ar and -as are accepted and have no
+/// effect. On a terminal, a long run shows its progress on standard error
+/// (-q: never).
 #[derive(Parser, Debug)]
-#[command(name = "radtrace", version, after_help = EXAMPLES)]
+#[command(
+    name = "radtrace",
+    version,
+    after_help = EXAMPLES,
+    disable_help_flag = true
+)]
 struct Args {
     /// Scene files (.rad), read in order.
     #[arg(required = true, value_name = "FILE.rad")]
@@ -90,12 +100,18 @@ struct Args {
     /// Write to FILE instead of standard output (atomically).
     #[arg(short = 'o', value_name = "FILE")]
     output: Option<PathBuf>,
-    /// Start the output with a `# radtrace ...` line (rtrace +h).
-    #[arg(long)]
-    header: bool,
-    /// No header (the default; rtrace -h, accepted for habit's sake).
-    #[arg(long = "h")]
-    no_header: bool,
+    /// Toggle the Radiance header (rtrace's -h): without -h the output starts
+    /// with `#?RADIANCE`, the command line, `NCOMP=`, `FORMAT=ascii` and a
+    /// blank line, as rtrace's; `-h` leaves it out, a second `-h` puts it
+    /// back; `+h` / `-h+` force it on, `-h-` off.
+    #[arg(short = 'h', action = clap::ArgAction::Count)]
+    header_toggle: u8,
+    /// No progress line on standard error (it is shown only on a terminal).
+    #[arg(short = 'q', long = "quiet")]
+    quiet: bool,
+    /// Print help.
+    #[arg(long = "help", action = clap::ArgAction::Help)]
+    help: Option<bool>,
     /// Turn warnings into errors.
     #[arg(long)]
     strict: bool,
@@ -105,18 +121,22 @@ const EXAMPLES: &str = "EXAMPLES:
   Illuminance at one point 0.85 m up, facing up, one ambient bounce:
     echo '2 2 0.85 0 0 1' | radtrace --lux -ab 1 room.rad
 
-  The same as rtrace's habit (irradiance r g b), a sky from gensky in the file:
+  Irradiance r g b with no header, as `rtrace -h -I` gives it:
     radtrace -h -I -ab 2 -ad 512 room.rad < grid.pts > grid.irr
 
   A million sensor points in constant memory, four threads:
     radtrace --lux -ab 2 -n 4 -i sensors.pts -o lux.txt site.rad sky.rad";
 
-/// Radiance's option spelling (`-ab 2`, `+h`, `-dv-`) to clap's.
-fn rewrite(args: impl Iterator<Item = OsString>) -> Vec<OsString> {
+/// Radiance's option spelling (`-ab 2`, `-dv-`) to clap's, and the
+/// header switch worked out in order as rtrace does (`-h` toggles, `+h` and
+/// `-h+` set, `-h-` clears): returns the arguments for clap and whether to
+/// write the header.
+fn rewrite(args: impl Iterator<Item = OsString>) -> (Vec<OsString>, bool) {
     const LONG: &[&str] = &[
         "ab", "ad", "as", "aa", "ar", "av", "lw", "lr", "ds", "dj", "dr", "st", "I",
     ];
     let mut out = Vec::new();
+    let mut header = true;
     let mut after_dashdash = false;
     for a in args {
         let s = a.to_string_lossy().into_owned();
@@ -130,8 +150,12 @@ fn rewrite(args: impl Iterator<Item = OsString>) -> Vec<OsString> {
             continue;
         }
         match s.as_str() {
-            "+h" => out.push("--header".into()),
-            "-h" => out.push("--h".into()),
+            "-h" => {
+                header = !header;
+                out.push(a); // counted by clap, so --help documents it
+            }
+            "+h" | "-h+" => header = true,
+            "-h-" => header = false,
             "-dv" | "-dv-" => out.push("--dv-off".into()),
             "+dv" | "-dv+" => {}
             "-I+" | "+I" => out.push("--I".into()),
@@ -146,10 +170,23 @@ fn rewrite(args: impl Iterator<Item = OsString>) -> Vec<OsString> {
             }
         }
     }
-    out
+    (out, header)
 }
 
-fn body(args: Args) -> Result<(), Failure> {
+/// rtrace's header: `#?RADIANCE`, the command line, the software, the
+/// number of values per line and their format, then a blank line. rtrace
+/// also writes CAPDATE= and GMT=; they are left out so that the same run
+/// gives the same bytes.
+fn radiance_header(quantity: Quantity) -> String {
+    let ncomp = if quantity == Quantity::Lux { 1 } else { 3 };
+    format!(
+        "#?RADIANCE\n{}\nSOFTWARE= radtrace {}\nNCOMP={ncomp}\nFORMAT=ascii\n\n",
+        cliutil::command_line("radtrace"),
+        env!("CARGO_PKG_VERSION")
+    )
+}
+
+fn body(args: Args, header: bool) -> Result<(), Failure> {
     let mut warnings = Warnings::new("radtrace", args.strict);
     for (flag, given) in [
         ("-aa", args.aa.is_some()),
@@ -201,24 +238,131 @@ fn body(args: Args) -> Result<(), Failure> {
         chunk: 4096,
         threads: args.threads,
     };
+    let total_bytes = input_size(args.input.as_deref());
     let (name, mut input) = cliutil::open_input(args.input.as_deref())?;
     let mut out = Output::create(args.output.as_deref())?;
-    if args.header {
-        use std::io::Write;
-        writeln!(out, "{}", cliutil::provenance_line("radtrace"))?;
-    }
     let renderer = radtrace::run::load(&cfg.files, &cfg.options).map_err(run_failure)?;
     for w in &renderer.scene().warnings {
         warnings.warn("scene", w)?;
     }
-    let stats =
-        radtrace::run::trace_stream(&renderer, &cfg, &mut input, &name, &mut out, &mut |_| {})
-            .map_err(run_failure)?;
+    // After the scene loaded, so a scene error leaves the output empty.
+    if header {
+        use std::io::Write;
+        out.write_all(radiance_header(quantity).as_bytes())?;
+    }
+    let show = !args.quiet && std::io::stderr().is_terminal();
+    let meter = progress::Meter::new(show, total_bytes);
+    let stats = radtrace::run::trace_stream(&renderer, &cfg, &mut input, &name, &mut out, &|p| {
+        meter.update(p)
+    });
+    meter.finish();
+    let stats = stats.map_err(run_failure)?;
     for w in &stats.warnings {
         warnings.warn("pattern", w)?;
     }
     warnings.summarize();
     out.finish()
+}
+
+mod progress {
+    //! The progress line: percentage (when the input's size is known),
+    //! rays per second and time left, redrawn at most twice a second on
+    //! standard error, erased at the end.
+
+    use radtrace::run::Progress;
+    use std::io::Write;
+    use std::sync::Mutex;
+    use std::time::{Duration, Instant};
+
+    pub struct Meter {
+        on: bool,
+        total: Option<u64>,
+        start: Instant,
+        /// When the line was last drawn (None: never).
+        last: Mutex<Option<Instant>>,
+    }
+
+    impl Meter {
+        pub fn new(on: bool, total: Option<u64>) -> Meter {
+            Meter {
+                on,
+                total,
+                start: Instant::now(),
+                last: Mutex::new(None),
+            }
+        }
+
+        /// Called after every ray, from any thread: cheap unless a redraw
+        /// is due, and never waits for another thread's redraw.
+        pub fn update(&self, p: Progress) {
+            if !self.on {
+                return;
+            }
+            let now = Instant::now();
+            let elapsed = now - self.start;
+            // Short runs print nothing; then at most two lines a second.
+            if elapsed < Duration::from_secs(1) {
+                return;
+            }
+            let Ok(mut last) = self.last.try_lock() else {
+                return;
+            };
+            if last.is_some_and(|t| now - t < Duration::from_millis(500)) {
+                return;
+            }
+            *last = Some(now);
+            let line = line(p, self.total, elapsed.as_secs_f64());
+            let mut e = std::io::stderr().lock();
+            let _ = write!(e, "\r{line}\x1b[K");
+            let _ = e.flush();
+        }
+
+        /// Erases the line, if one was drawn.
+        pub fn finish(&self) {
+            let drawn = self.last.lock().map(|l| l.is_some()).unwrap_or(false);
+            if drawn {
+                let mut e = std::io::stderr().lock();
+                let _ = write!(e, "\r\x1b[K");
+                let _ = e.flush();
+            }
+        }
+    }
+
+    /// `radtrace: 42% 12345 rays, 3456 rays/s, 0:12 left`.
+    pub fn line(p: Progress, total: Option<u64>, secs: f64) -> String {
+        let rate = p.rays as f64 / secs.max(1e-9);
+        let mut s = String::from("radtrace: ");
+        let frac = total
+            .filter(|&t| t > 0 && p.bytes > 0)
+            .map(|t| (p.bytes as f64 / t as f64).min(1.0));
+        if let Some(f) = frac {
+            s += &format!("{:.0}% ", 100.0 * f);
+        }
+        s += &format!("{} rays, {:.0} rays/s", p.rays, rate);
+        if let Some(f) = frac.filter(|&f| f > 0.0) {
+            let left = (secs * (1.0 - f) / f).round() as u64;
+            s += &format!(", {}:{:02} left", left / 60, left % 60);
+        }
+        s
+    }
+
+    #[cfg(test)]
+    mod tests {
+        use super::*;
+
+        #[test]
+        fn the_line_says_percentage_rate_and_time_left() {
+            let p = Progress {
+                rays: 1000,
+                bytes: 250,
+            };
+            assert_eq!(
+                line(p, Some(1000), 10.0),
+                "radtrace: 25% 1000 rays, 100 rays/s, 0:30 left"
+            );
+            assert_eq!(line(p, None, 4.0), "radtrace: 1000 rays, 250 rays/s");
+        }
+    }
 }
 
 fn run_failure(e: Error) -> Failure {
@@ -228,14 +372,45 @@ fn run_failure(e: Error) -> Failure {
     }
 }
 
+/// The size of the ray input when it is a regular file (for the
+/// progress line's percentage); stdin redirected from a file counts too.
+fn input_size(path: Option<&std::path::Path>) -> Option<u64> {
+    let p = match path {
+        Some(p) if p.as_os_str() != "-" => p.to_path_buf(),
+        _ => PathBuf::from("/dev/stdin"),
+    };
+    std::fs::metadata(p)
+        .ok()
+        .filter(|m| m.is_file())
+        .map(|m| m.len())
+}
+
 fn main() -> ExitCode {
     let raw: Vec<OsString> = std::env::args_os().collect();
     if raw.len() == 2 && raw[1] == "--generate-man" {
         let _: Args = cliutil::parse_args();
         return ExitCode::SUCCESS;
     }
-    let args = Args::parse_from(rewrite(raw.into_iter()));
-    cliutil::run("radtrace", || body(args))
+    let (argv, header) = rewrite(raw.into_iter());
+    let args = match Args::try_parse_from(argv) {
+        Ok(a) => a,
+        Err(e) => return usage(e),
+    };
+    cliutil::run("radtrace", || body(args, header))
+}
+
+/// clap's message, but starting `radtrace:` like every other message
+/// (help and version go to standard output, exit 0).
+fn usage(e: clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+        let _ = e.print();
+        return ExitCode::SUCCESS;
+    }
+    let text = e.render().to_string();
+    let text = text.strip_prefix("error: ").unwrap_or(&text);
+    eprint!("radtrace: {text}");
+    ExitCode::from(2)
 }
 
 #[cfg(test)]
@@ -252,11 +427,37 @@ mod tests {
     fn radiance_spellings_are_accepted() {
         let argv = [
             "radtrace", "-h", "-I", "-ab", "2", "-ad", "64", "-av", "0.1", "0.1", "0.1", "-lr",
-            "-8", "-dr", "0", "+h", "a.rad",
+            "-8", "-dr", "0", "a.rad",
         ];
-        let a = Args::parse_from(rewrite(argv.iter().map(OsString::from)));
-        assert!(a.irradiance && a.header && a.no_header);
+        let (v, header) = rewrite(argv.iter().map(OsString::from));
+        let a = Args::parse_from(v);
+        assert!(a.irradiance && !header);
         assert_eq!((a.ab, a.ad, a.lr, a.dr), (2, 64, -8, 0));
         assert_eq!(a.av, Some(vec![0.1, 0.1, 0.1]));
+    }
+
+    #[test]
+    fn the_header_switch_works_as_rtrace_s() {
+        let header = |args: &[&str]| {
+            let argv = std::iter::once("radtrace").chain(args.iter().copied());
+            let (v, h) = rewrite(argv.map(OsString::from));
+            Args::parse_from(v);
+            h
+        };
+        assert!(header(&["a.rad"]));
+        assert!(!header(&["-h", "a.rad"]));
+        assert!(header(&["-h", "-h", "a.rad"]));
+        assert!(header(&["-h", "+h", "a.rad"]));
+        assert!(header(&["-h", "-h+", "a.rad"]));
+        assert!(!header(&["-h-", "a.rad"]));
+        assert!(!header(&["+h", "-h", "a.rad"]));
+    }
+
+    #[test]
+    fn help_is_long_only() {
+        let e = Args::try_parse_from(["radtrace", "--help"]).unwrap_err();
+        assert_eq!(e.kind(), clap::error::ErrorKind::DisplayHelp);
+        let a = Args::try_parse_from(["radtrace", "-h", "a.rad"]).unwrap();
+        assert_eq!(a.header_toggle, 1);
     }
 }
