@@ -5,19 +5,46 @@
 use crate::error::Error;
 use crate::scene::{self, Scene};
 use crate::shading::PatternFiles;
+use crate::trace::cache::AmbientCache;
 use crate::trace::{Options, Tracer};
 use glam::DVec3;
 use radscene::Primitive;
+use rayon::prelude::*;
 use std::path::Path;
 
 /// A built scene and the options to render it with. Every method takes
-/// `&self` and is safe to call from many threads at once; a value depends
-/// only on the scene, the options (their seed) and the `(pixel, sample)`
-/// numbers naming the ray's random stream, never on which thread or in
-/// which order it is computed.
+/// `&self` and is safe to call from many threads at once.
+///
+/// With `-aa 0` (pure Monte Carlo, the default) a value depends only on
+/// the scene, the options (their seed) and the `(pixel, sample)` numbers
+/// naming the ray's random stream, never on which thread or in which order
+/// it is computed. With the irradiance cache (`aa > 0`) a value also
+/// depends on the records made before it: [`Renderer::trace_batch`]
+/// traces a batch in parallel against the records committed before it and
+/// commits the batch's new records in ray order, so a sequence of batches
+/// gives the same values for any thread count. The single-ray calls commit
+/// their records when they return: called from many threads at once, their
+/// values depend on the order they happen to run in.
 pub struct Renderer {
     scene: Scene,
     options: Options,
+    cache: Option<AmbientCache>,
+}
+
+/// One ray of a batch: what to compute, and which random stream to use.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Query {
+    /// Radiance arriving at `org` from `dir` (false), or irradiance at
+    /// `org` on a surface facing `dir` (true).
+    pub irradiance: bool,
+    /// Origin (or the irradiance point).
+    pub org: DVec3,
+    /// Direction (or the surface normal); zero gives zero.
+    pub dir: DVec3,
+    /// Pixel (or sensor point) number of the random stream.
+    pub pixel: u64,
+    /// Sample number within the pixel.
+    pub sample: u32,
 }
 
 impl Renderer {
@@ -48,7 +75,79 @@ impl Renderer {
     /// Wraps a scene built already.
     pub fn from_scene(mut scene: Scene, options: Options) -> Renderer {
         scene.set_relays(options.dr);
-        Renderer { scene, options }
+        let cache = AmbientCache::new(&scene, &options);
+        Renderer {
+            scene,
+            options,
+            cache,
+        }
+    }
+
+    /// The irradiance cache, when `aa > 0`.
+    pub fn cache(&self) -> Option<&AmbientCache> {
+        self.cache.as_ref()
+    }
+
+    /// Traces a batch of rays in parallel (on the current rayon pool),
+    /// results in the order given. With the cache, every ray of the batch
+    /// sees the records committed before the batch (and its own); the
+    /// batch's new records are committed afterwards in ray order.
+    pub fn trace_batch(&self, queries: &[Query]) -> Vec<Result<DVec3, Error>> {
+        let Some(cache) = &self.cache else {
+            return queries
+                .par_iter()
+                .map(|q| {
+                    let t = Tracer::new(&self.scene, &self.options);
+                    self.one(&t, q)
+                })
+                .collect();
+        };
+        let view = cache.view();
+        let out: Vec<(Result<DVec3, Error>, Vec<_>)> = queries
+            .par_iter()
+            .map(|q| {
+                let t = Tracer::new(&self.scene, &self.options).with_cache(&view);
+                let v = self.one(&t, q);
+                (v, t.take_records())
+            })
+            .collect();
+        drop(view);
+        let mut results = Vec::with_capacity(out.len());
+        let mut recs = Vec::new();
+        for (v, r) in out {
+            results.push(v);
+            recs.extend(r);
+        }
+        cache.commit(recs);
+        results
+    }
+
+    fn one(&self, t: &Tracer, q: &Query) -> Result<DVec3, Error> {
+        if q.dir.length_squared() == 0.0 {
+            return Ok(DVec3::ZERO);
+        }
+        let v = if q.irradiance {
+            t.irradiance_sample(q.org, q.dir, q.pixel, q.sample)
+        } else {
+            t.radiance_sample(q.org, q.dir, q.pixel, q.sample)
+        };
+        finish(t, v, q.pixel)
+    }
+
+    fn single(&self, q: Query) -> Result<DVec3, Error> {
+        match &self.cache {
+            None => self.one(&Tracer::new(&self.scene, &self.options), &q),
+            Some(cache) => {
+                let view = cache.view();
+                let t = Tracer::new(&self.scene, &self.options).with_cache(&view);
+                let v = self.one(&t, &q);
+                let recs = t.take_records();
+                drop(t);
+                drop(view);
+                cache.commit(recs);
+                v
+            }
+        }
     }
 
     /// The scene.
@@ -89,12 +188,13 @@ impl Renderer {
         pixel: u64,
         sample: u32,
     ) -> Result<DVec3, Error> {
-        if normal.length_squared() == 0.0 {
-            return Ok(DVec3::ZERO);
-        }
-        let t = Tracer::new(&self.scene, &self.options);
-        let v = t.irradiance_sample(point, normal, pixel, sample);
-        finish(&t, v, pixel)
+        self.single(Query {
+            irradiance: true,
+            org: point,
+            dir: normal,
+            pixel,
+            sample,
+        })
     }
 
     /// Illuminance in lux at `point` facing `normal` (stream of point 0):

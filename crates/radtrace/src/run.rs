@@ -3,11 +3,11 @@
 //! memory for any number of sensor points), each chunk traced on all cores.
 
 use crate::error::Error;
-use crate::renderer::Renderer;
+use crate::renderer::{Query, Renderer};
+use crate::trace::cache::batch_sizes;
 use crate::trace::Options;
 use glam::DVec3;
 use radscene::Loc;
-use rayon::prelude::*;
 use std::io::{BufRead, Write};
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicU64, Ordering};
@@ -59,6 +59,9 @@ pub struct Progress {
     /// fraction done.
     pub bytes: u64,
 }
+
+/// Largest batch of rays traced against one state of the irradiance cache.
+const MAX_BATCH: usize = 256;
 
 /// Loads the scene files (in order, `!command`s run) and builds the
 /// renderer for `options`.
@@ -128,26 +131,42 @@ pub fn trace_stream(
         if !rays.is_empty() {
             let base = stats.rays;
             let (n, span) = (rays.len() as f64, (bytes - chunk_start) as f64);
-            let results: Vec<Result<DVec3, Error>> = pool.install(|| {
-                rays.par_iter()
-                    .enumerate()
-                    .map(|(i, &(o, d))| {
-                        let v = match cfg.quantity {
-                            Quantity::Radiance => r.radiance(o, d, base + i as u64, 0),
-                            Quantity::Irradiance | Quantity::Lux => {
-                                r.irradiance(o, d, base + i as u64, 0)
-                            }
-                        };
-                        let k = done.fetch_add(1, Ordering::Relaxed) + 1;
-                        let in_chunk = (k - base) as f64;
-                        progress(Progress {
-                            rays: k,
-                            bytes: chunk_start + (span * in_chunk / n) as u64,
-                        });
-                        v
-                    })
-                    .collect()
-            });
+            let irradiance = cfg.quantity != Quantity::Radiance;
+            let queries: Vec<Query> = rays
+                .iter()
+                .enumerate()
+                .map(|(i, &(org, dir))| Query {
+                    irradiance,
+                    org,
+                    dir,
+                    pixel: base + i as u64,
+                    sample: 0,
+                })
+                .collect();
+            // Without a cache, batches only pace the progress line (rays are
+            // independent); with it, batches grow from one ray (see
+            // cache::batch_sizes), so the first rays' records serve the rest.
+            let sizes: Vec<usize> = if r.cache().is_none() || base > 0 {
+                let m = if r.cache().is_none() { 128 } else { MAX_BATCH };
+                let len = queries.len();
+                (0..len).step_by(m).map(|a| m.min(len - a)).collect()
+            } else {
+                batch_sizes(queries.len(), MAX_BATCH)
+            };
+            let mut results: Vec<Result<DVec3, Error>> = Vec::with_capacity(queries.len());
+            let mut at = 0;
+            for size in sizes {
+                let batch = &queries[at..at + size];
+                at += size;
+                let out = pool.install(|| r.trace_batch(batch));
+                let k = done.fetch_add(size as u64, Ordering::Relaxed) + size as u64;
+                let in_chunk = (k - base) as f64;
+                progress(Progress {
+                    rays: k,
+                    bytes: chunk_start + (span * in_chunk / n) as u64,
+                });
+                results.extend(out);
+            }
             text.clear();
             for v in results {
                 write_value(&mut text, v?, cfg.quantity);

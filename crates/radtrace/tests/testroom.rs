@@ -4,6 +4,8 @@
 //! checks every fourth sensor at -ab 8 -ad 1024; the full 64-sensor check at
 //! the 2 % target runs in release from scripts/bench/render-check.sh.
 //!
+//! The same checks run with the irradiance cache (-aa 0.2).
+//!
 //! Tolerances from the sampling noise: at -ad 1024 our estimate of one
 //! sensor has a standard error of about 1.5 % (measured between seeds), the
 //! reference about 0.6 %: the RMS over 16 sensors should be near 1.6 %, and
@@ -19,7 +21,7 @@ fn data(name: &str) -> PathBuf {
         .join(name)
 }
 
-fn check(scene: &str) {
+fn check(scene: &str, options: Options) {
     let reference = std::fs::read_to_string(data(&format!("{scene}.ref")))
         .expect("reference file (scripts/bench/render-reference.sh)");
     let header: Vec<&str> = reference.lines().filter(|l| l.starts_with('#')).collect();
@@ -37,11 +39,7 @@ fn check(scene: &str) {
         .collect();
     let cfg = Config {
         files: vec![data(&format!("{scene}.rad"))],
-        options: Options {
-            ab: 8,
-            ad: 1024,
-            ..Options::default()
-        },
+        options,
         quantity: Quantity::Lux,
         chunk: 64,
         threads: None,
@@ -85,14 +83,48 @@ fn with_raypath() {
     std::env::set_var("RAYPATH", path);
 }
 
+fn monte_carlo() -> Options {
+    Options {
+        ab: 8,
+        ad: 1024,
+        ..Options::default()
+    }
+}
+
+/// The irradiance cache at rtrace's settings for about 1.5 % (measured in
+/// release on all 64 sensors: test room 0.9 %, sunlit room 1.6 % RMS):
+/// the same tolerances hold, and its bias (under 1.5 % mean) fits inside
+/// them.
+fn cached() -> Options {
+    Options {
+        ab: 8,
+        ad: 256,
+        as_: 128,
+        aa: 0.2,
+        ..Options::default()
+    }
+}
+
 #[test]
 fn test_room_under_the_perth_sky_matches_rtrace() {
     with_raypath();
-    check("testroom");
+    check("testroom", monte_carlo());
 }
 
 #[test]
 fn sunlit_room_matches_rtrace() {
     with_raypath();
-    check("sunroom");
+    check("sunroom", monte_carlo());
+}
+
+#[test]
+fn test_room_with_the_irradiance_cache_matches_rtrace() {
+    with_raypath();
+    check("testroom", cached());
+}
+
+#[test]
+fn sunlit_room_with_the_irradiance_cache_matches_rtrace() {
+    with_raypath();
+    check("sunroom", cached());
 }

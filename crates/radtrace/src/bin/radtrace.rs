@@ -22,10 +22,12 @@ use std::process::ExitCode;
 /// -lr, -av, -ds, -dj, -dr, -st, -I, -h), so `rtrace -h -I -ab 2 scene.oct` becomes
 /// `radtrace -h -I -ab 2 scene.rad`. As rtrace, the output starts with a
 /// Radiance header (`#?RADIANCE`, the command, `NCOMP=`, `FORMAT=ascii`, a
-/// blank line) unless -h turns it off. Diffuse interreflection is sampled
-/// without an irradiance cache, so -aa, -ar and -as are accepted and have no
-/// effect. On a terminal, a long run shows its progress on standard error
-/// (-q: never).
+/// blank line) unless -h turns it off. Diffuse interreflection is pure
+/// Monte Carlo by default (-aa 0, unbiased); -aa above 0 turns on the
+/// irradiance cache with rtrace's meaning of -aa, -ar, -as, -aw (Radiance 5's
+/// Hessian-based error control), shared by all threads, the same output for
+/// any thread count. On a terminal, a long run shows its progress on
+/// standard error (-q: never).
 #[derive(Parser, Debug)]
 #[command(
     name = "radtrace",
@@ -49,15 +51,23 @@ struct Args {
     /// Ambient divisions (hemisphere samples at the first bounce).
     #[arg(long = "ad", default_value_t = 1024, value_name = "N")]
     ad: u32,
-    /// Ambient super-samples (accepted for rtrace compatibility; no effect).
+    /// Ambient super-samples per cached hemisphere, given where its
+    /// divisions differ most [default: 512].
     #[arg(long = "as", value_name = "N")]
     as_: Option<u32>,
-    /// Ambient accuracy (accepted for rtrace compatibility; no cache here).
+    /// Ambient accuracy: 0 is pure Monte Carlo (radtrace's default); above 0
+    /// the irradiance cache, its error about this fraction (rtrace's
+    /// default is 0.1).
     #[arg(long = "aa", value_name = "X")]
     aa: Option<f64>,
-    /// Ambient resolution (accepted for rtrace compatibility; no effect).
+    /// Ambient resolution: cache radii at least the scene size over N (0: no
+    /// limit) [default: 256].
     #[arg(long = "ar", value_name = "N")]
     ar: Option<u32>,
+    /// Ambient value weight: below the last bounce, -av is averaged with the
+    /// cache's values, -av counting N times (0: -av alone).
+    #[arg(long = "aw", default_value_t = 0, value_name = "N")]
+    aw: u32,
     /// Ambient value used below the last bounce.
     #[arg(long = "av", num_args = 3, value_names = ["R", "G", "B"], allow_negative_numbers = true)]
     av: Option<Vec<f64>>,
@@ -133,7 +143,7 @@ const EXAMPLES: &str = "EXAMPLES:
 /// write the header.
 fn rewrite(args: impl Iterator<Item = OsString>) -> (Vec<OsString>, bool) {
     const LONG: &[&str] = &[
-        "ab", "ad", "as", "aa", "ar", "av", "lw", "lr", "ds", "dj", "dr", "st", "I",
+        "ab", "ad", "as", "aa", "ar", "av", "aw", "lw", "lr", "ds", "dj", "dr", "st", "I",
     ];
     let mut out = Vec::new();
     let mut header = true;
@@ -188,16 +198,11 @@ fn radiance_header(quantity: Quantity) -> String {
 
 fn body(args: Args, header: bool) -> Result<(), Failure> {
     let mut warnings = Warnings::new("radtrace", args.strict);
-    for (flag, given) in [
-        ("-aa", args.aa.is_some()),
-        ("-ar", args.ar.is_some()),
-        ("-as", args.as_.is_some()),
-    ] {
-        if given {
-            warnings.warn(
-                "option",
-                &format!("option '{flag}' has no effect (no irradiance cache)"),
-            )?;
+    if let Some(aa) = args.aa {
+        if aa.is_nan() || aa < 0.0 || !aa.is_finite() {
+            return Err(cliutil::usage_error(format!(
+                "-aa must be an accuracy >= 0, found '{aa}'"
+            )));
         }
     }
     let av = match args.av.as_deref() {
@@ -222,6 +227,10 @@ fn body(args: Args, header: bool) -> Result<(), Failure> {
         dv: !args.dv_off,
         seed: args.seed,
         portals: !args.no_portals,
+        aa: args.aa.unwrap_or(0.0),
+        ar: args.ar.unwrap_or(256),
+        as_: args.as_.unwrap_or(512),
+        aw: args.aw,
         dr: args.dr,
     };
     let quantity = if args.lux {

@@ -33,6 +33,7 @@
 //! Every ray carries its own random stream, seeded from the ray's index and
 
 mod ambient;
+pub mod cache;
 mod direct;
 mod material;
 pub mod sampling;
@@ -75,6 +76,17 @@ pub struct Options {
     /// Also aim hemisphere samples through windows (glass polygons with a
     /// sky behind them); the expected value is unchanged.
     pub portals: bool,
+    /// -aa: ambient accuracy; 0 (radtrace's default) is pure Monte Carlo,
+    /// above 0 the irradiance cache ([`cache`]) with rtrace's meaning.
+    pub aa: f64,
+    /// -ar: ambient resolution (cache radii at least scene size / ar; 0:
+    /// no lower limit).
+    pub ar: u32,
+    /// -as: ambient super-samples of a cached hemisphere.
+    pub as_: u32,
+    /// -aw: weight of -av in the log mean with the cache's values used
+    /// below the last bounce (0: -av alone).
+    pub aw: u32,
     /// -dr: mirror reflections a source's light may take to count as direct
     /// light (virtual sources; 0: none). Up to the scene's own count, see
     /// [`crate::scene::Scene::set_relays`].
@@ -95,6 +107,10 @@ impl Default for Options {
             dv: true,
             seed: 0,
             portals: true,
+            aa: 0.0,
+            ar: 256,
+            as_: 512,
+            aw: 0,
             dr: crate::scene::DEFAULT_RELAYS,
         }
     }
@@ -163,6 +179,12 @@ pub struct Tracer<'a> {
     opt: &'a Options,
     eps: f64,
     failure: RefCell<Option<PatternError>>,
+    /// The records committed before this ray's batch (None: -aa 0).
+    cache: Option<&'a cache::CacheView<'a>>,
+    /// Records this ray made, visible to it at once (an index), and the
+    /// same in creation order, for the batch to commit.
+    local: RefCell<cache::Store>,
+    new_records: RefCell<Vec<cache::Record>>,
 }
 
 /// A surface hit ready to shade.
@@ -181,7 +203,22 @@ impl<'a> Tracer<'a> {
             opt,
             eps: REL_EPS * scene.size.max(1.0) + 1e-9,
             failure: RefCell::new(None),
+            cache: None,
+            local: RefCell::new(cache::Store::default()),
+            new_records: RefCell::new(Vec::new()),
         }
+    }
+
+    /// The same tracer, interpolating from and adding to an irradiance
+    /// cache (the records of `view`, and those this tracer makes).
+    pub fn with_cache(mut self, view: &'a cache::CacheView<'a>) -> Tracer<'a> {
+        self.cache = Some(view);
+        self
+    }
+
+    /// The cache records this tracer made (in order), for committing.
+    pub fn take_records(&self) -> Vec<cache::Record> {
+        std::mem::take(&mut *self.new_records.borrow_mut())
     }
 
     /// The first pattern failure met so far, if any.
@@ -293,17 +330,23 @@ impl<'a> Tracer<'a> {
     }
 
     fn trace(&self, ray: Ray, from: Option<u32>, ctx: Ctx, rng: &mut Rng) -> DVec3 {
+        self.trace_t(ray, from, ctx, rng).0
+    }
+
+    /// [`Tracer::trace`], and the distance to the first surface met
+    /// (infinite when the ray leaves the scene).
+    fn trace_t(&self, ray: Ray, from: Option<u32>, ctx: Ctx, rng: &mut Rng) -> (DVec3, f64) {
         let Some(h) = self.closest(&ray, from, f64::INFINITY) else {
             if ctx.cext.max_element() > 0.0 {
-                return DVec3::ZERO;
+                return (DVec3::ZERO, f64::INFINITY);
             }
-            return self.distant_value(&ray, ctx);
+            return (self.distant_value(&ray, ctx), f64::INFINITY);
         };
         let c = self.shade(&ray, &h, ctx, rng);
         if ctx.cext.max_element() > 0.0 {
-            c * (-ctx.cext * h.t).exp()
+            (c * (-ctx.cext * h.t).exp(), h.t)
         } else {
-            c
+            (c, h.t)
         }
     }
 
