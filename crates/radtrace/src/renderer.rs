@@ -75,6 +75,10 @@ impl Renderer {
     /// Wraps a scene built already.
     pub fn from_scene(mut scene: Scene, options: Options) -> Renderer {
         scene.set_relays(options.dr);
+        if options.patches {
+            let found = Tracer::new(&scene, &options).find_sun_patches();
+            scene.patches = found;
+        }
         let cache = AmbientCache::new(&scene, &options);
         Renderer {
             scene,

@@ -279,6 +279,21 @@ pub struct Scene {
     /// Sources seen in planar mirrors, parents before children; see
     /// [`Scene::set_relays`].
     pub virtuals: Vec<VirtualSource>,
+    /// Patches lit by distant sources through windows, sampled as
+    /// secondary sources (see `trace::patches`; empty until found).
+    pub patches: Vec<SunPatch>,
+}
+
+/// A patch of a surface lit by a distant source through a window: the
+/// window's outline cast along the light onto the surface's plane.
+#[derive(Debug, Clone)]
+pub struct SunPatch {
+    /// Index into [`Scene::distant`].
+    pub distant: usize,
+    /// The lit surface (an index into [`Scene::surfaces`]).
+    pub surf: u32,
+    /// The patch, on the surface's plane.
+    pub poly: crate::geom::Polygon,
 }
 
 /// A resolved modifier: which primitive gives its type and arguments, and
@@ -513,6 +528,7 @@ pub fn build(prims: &[Primitive], files: &PatternFiles) -> Result<Scene, SceneEr
         patterns,
         portals,
         virtuals: Vec::new(),
+        patches: Vec::new(),
     };
     scene.set_relays(DEFAULT_RELAYS);
     Ok(scene)

@@ -98,6 +98,10 @@ struct Args {
     /// same expected value, more noise for daylit rooms).
     #[arg(long)]
     no_portals: bool,
+    /// Do not treat surfaces the sun lights through windows as secondary
+    /// sources (same expected value, more noise in a sunlit room).
+    #[arg(long)]
+    no_patches: bool,
     /// Random seed (same seed and input: same output, any thread count).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -231,6 +235,7 @@ fn body(args: Args, header: bool) -> Result<(), Failure> {
         ar: args.ar.unwrap_or(256),
         as_: args.as_.unwrap_or(512),
         aw: args.aw,
+        patches: !args.no_patches,
         dr: args.dr,
     };
     let quantity = if args.lux {

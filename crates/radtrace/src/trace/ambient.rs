@@ -38,6 +38,7 @@ impl Tracer<'_> {
         child.rweight = ctx.rweight * w / count as f64;
         child.tw = ctx.tw * w;
         child.glow_w = 1.0;
+        child.skip_patch = self.opt.patches && !self.scene.patches.is_empty();
         let limit = self.opt.lr.unsigned_abs();
         if limit > 0 && child.level > limit {
             return DVec3::ZERO;
@@ -52,7 +53,7 @@ impl Tracer<'_> {
         }
         let hemi = self.hemisphere(n, p, from, child, ns, rng);
         let sum: DVec3 = hemi.samples.iter().map(|s| s.v).sum();
-        coef * sum * (scale / count as f64)
+        coef * (sum / count as f64 + hemi.patch) * scale
     }
 
     /// `ns` x `ns` stratified cosine-weighted samples of the radiance
@@ -80,7 +81,11 @@ impl Tracer<'_> {
             samples: Vec::with_capacity(ns * ns),
             portals: [0; MAX_PORTALS],
             np: 0,
+            patch: DVec3::ZERO,
         };
+        if child.skip_patch {
+            hemi.patch = self.patch_light(n, p, from, child, rng);
+        }
         // Windows (portals) in front of this point, for sampling the sky
         // through them as well as the cosine hemisphere.
         if self.opt.portals {
@@ -242,4 +247,6 @@ pub(super) struct Hemi {
     pub samples: Vec<AmbSample>,
     portals: [u32; MAX_PORTALS],
     np: usize,
+    /// The sunlit patches' part of the mean radiance, sampled explicitly.
+    pub patch: DVec3,
 }

@@ -420,6 +420,7 @@ impl Tracer<'_> {
         child.rweight = ctx.rweight * AVGREFL;
         child.tw = ctx.tw * AVGREFL;
         child.glow_w = 1.0;
+        child.skip_patch = self.opt.patches && !self.scene.patches.is_empty();
         let limit = self.opt.lr.unsigned_abs();
         if limit > 0 && child.level > limit {
             return None;
@@ -434,7 +435,7 @@ impl Tracer<'_> {
             self.super_sample(&mut hemi, n, p, from, child, nss, rng);
         }
         let count = (ns * ns) as f64;
-        let val = hemi.samples.iter().map(|s| s.v).sum::<DVec3>() / count;
+        let val = hemi.samples.iter().map(|s| s.v).sum::<DVec3>() / count + hemi.patch;
         let Some(rec) = hessian_record(prm, &hemi, n, p, val, weight, al) else {
             return Some(val);
         };

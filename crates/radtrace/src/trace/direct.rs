@@ -20,8 +20,11 @@ impl Tracer<'_> {
         let mut sum = DVec3::ZERO;
         let top = ctx.amb_depth == 0 && !ctx.specular;
         for (i, d) in self.scene.distant.iter().enumerate() {
-            if !d.sampled {
+            if !d.sampled || ctx.sun_only.is_some_and(|k| k != i) {
                 continue;
+            }
+            if ctx.skip_patch && self.in_patch(i, from, p) {
+                continue; // counted by the explicit sampling of the patch
             }
             let ldir = self.distant_dir(d, rng);
             let c = coef(ldir, d.omega);
@@ -29,6 +32,9 @@ impl Tracer<'_> {
                 continue;
             }
             sum += c * self.shadow(p, ldir, f64::INFINITY, from, Target::Distant(i), ctx);
+        }
+        if ctx.sun_only.is_some() {
+            return sum;
         }
         for src in &self.scene.sources {
             self.local_samples(src, p, top, rng, |ldir, omega, tmax| {

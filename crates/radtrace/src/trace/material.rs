@@ -7,6 +7,11 @@ impl Tracer<'_> {
     pub(super) fn shade(&self, ray: &Ray, h: &SHit, ctx: Ctx, rng: &mut Rng) -> DVec3 {
         let s = &self.scene.surfaces[h.surf as usize];
         let m = &self.scene.materials[s.mat as usize];
+        if ctx.sun_only.is_some()
+            && !matches!(m.kind, MatKind::Normal { .. } | MatKind::Trans { .. })
+        {
+            return DVec3::ZERO;
+        }
         self.shade_with(m, ray, h, ctx, rng)
     }
 
@@ -220,7 +225,9 @@ impl Tracer<'_> {
         };
         let rdiff = 1.0 - trans - rspec;
         let mut out = DVec3::ZERO;
-        if has_tran && pure {
+        // The explicit sampling of a sunlit patch wants its direct sun only.
+        let live = ctx.sun_only.is_none();
+        if has_tran && pure && live {
             out += self.spawn(h, prdir, mcolor * tspec, ctx, Spawn::Transmit, rng);
         }
         let has_refl = rspec > FTINY;
@@ -235,7 +242,7 @@ impl Tracer<'_> {
             mcolor * rspec
         };
         let rblt = has_refl && !pure && self.opt.st >= rspec - FTINY;
-        if has_refl && pure {
+        if has_refl && pure && live {
             let mut dir = ray.dir + pnorm * (2.0 * pdot);
             if hastexture && dir.dot(n) <= FTINY {
                 dir = ray.dir + n * (2.0 * rod);
@@ -245,7 +252,7 @@ impl Tracer<'_> {
         if pure && rdiff <= FTINY && tdiff <= FTINY {
             return out;
         }
-        if !pure {
+        if !pure && live {
             // Gaussian specular sampling (gaussamp), one sample per kind.
             let (u, v) = pnorm.any_orthonormal_pair();
             if has_refl && !rblt {
@@ -280,14 +287,14 @@ impl Tracer<'_> {
                 }
             }
         }
-        if rdiff > FTINY {
+        if rdiff > FTINY && live {
             let mut c = mcolor * rdiff;
             if rblt {
                 c += scolor;
             }
             out += self.ambient(c, pnorm, h.point, Some(h.surf), ctx, rng);
         }
-        if tdiff > FTINY {
+        if tdiff > FTINY && live {
             let c = mcolor * if tblt { trans } else { tdiff };
             out += self.ambient(c, -pnorm, h.point, Some(h.surf), ctx, rng);
         }

@@ -36,6 +36,7 @@ mod ambient;
 pub mod cache;
 mod direct;
 mod material;
+mod patches;
 pub mod sampling;
 
 pub use material::glass_coefs;
@@ -87,6 +88,11 @@ pub struct Options {
     /// -aw: weight of -av in the log mean with the cache's values used
     /// below the last bounce (0: -av alone).
     pub aw: u32,
+    /// Treat floors (and other surfaces) lit by the sun through windows as
+    /// secondary light sources: sampled explicitly by every hemisphere,
+    /// their sun not counted again by its rays. Same expected value, far
+    /// less noise in a sunlit room.
+    pub patches: bool,
     /// -dr: mirror reflections a source's light may take to count as direct
     /// light (virtual sources; 0: none). Up to the scene's own count, see
     /// [`crate::scene::Scene::set_relays`].
@@ -111,6 +117,7 @@ impl Default for Options {
             ar: 256,
             as_: 512,
             aw: 0,
+            patches: true,
             dr: crate::scene::DEFAULT_RELAYS,
         }
     }
@@ -133,6 +140,13 @@ struct Ctx {
     /// Weight of the sky reached straight through windows (the cosine
     /// share of the window sampling; 1 when windows are not sampled).
     glow_w: f64,
+    /// A hemisphere ray from a point that sampled the sunlit patches
+    /// explicitly: at its first hit, the patch's direct sun is not counted
+    /// again.
+    skip_patch: bool,
+    /// Only the direct light of this distant source, nothing else (the
+    /// explicit sampling of a sunlit patch).
+    sun_only: Option<usize>,
 }
 
 impl Ctx {
@@ -146,6 +160,8 @@ impl Ctx {
             tw: 1.0,
             cext: DVec3::ZERO,
             glow_w: 1.0,
+            skip_patch: false,
+            sun_only: None,
         }
     }
 }
@@ -451,6 +467,7 @@ impl<'a> Tracer<'a> {
         let mut c = ctx;
         c.rweight *= w;
         c.tw *= w;
+        c.skip_patch = false;
         match how {
             Spawn::Reflect => {
                 c.level += 1;
