@@ -256,7 +256,13 @@ fn the_readme_pipeline_runs_in_a_scratch_directory_and_converts_the_whole_tree()
         after.len(),
         "the pipeline left files in the repository root"
     );
-    for part in ["materials.rad", "ground.rad", "trunk.rad", "canopy.rad", "sky.rad"] {
+    for part in [
+        "materials.rad",
+        "ground.rad",
+        "trunk.rad",
+        "canopy.rad",
+        "sky.rad",
+    ] {
         let f = scratch.path().join(part);
         assert!(f.metadata().is_ok_and(|m| m.len() > 0), "{part} missing");
     }

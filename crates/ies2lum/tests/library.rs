@@ -150,17 +150,19 @@ fn rtrace_lux(rad: &testkit::Radiance, dir: &Path, rays: &str) -> Vec<f64> {
 /// The bundled renderer with only the library folder on its path: our own
 /// source.cal, no Radiance.
 fn radtrace_lux(dir: &Path, rays: &str) -> Vec<f64> {
-    let files = render::shading::PatternFiles::with_path(vec![dir.to_path_buf(), bundled_dir()]);
-    let s = render::run::load(&[dir.join("scene.rad")], &files).unwrap_or_else(|e| panic!("{e}"));
-    let cfg = render::run::Config {
+    let files = radtrace::shading::PatternFiles::with_path(vec![dir.to_path_buf(), bundled_dir()]);
+    let prims = radscene::parse_files(&[dir.join("scene.rad")]).unwrap_or_else(|e| panic!("{e}"));
+    let s = radtrace::Renderer::with_files(&prims, Default::default(), &files)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let cfg = radtrace::run::Config {
         files: vec![],
         options: Default::default(),
-        quantity: render::run::Quantity::Lux,
+        quantity: radtrace::run::Quantity::Lux,
         chunk: 64,
         threads: Some(1),
     };
     let mut out = Vec::new();
-    render::run::trace_stream(&s, &cfg, &mut rays.as_bytes(), "rays", &mut out).unwrap();
+    radtrace::run::trace_stream(&s, &cfg, &mut rays.as_bytes(), "rays", &mut out, &|_| {}).unwrap();
     String::from_utf8(out)
         .unwrap()
         .lines()

@@ -189,21 +189,31 @@ fn rtrace(rad: &testkit::Radiance, dir: &Path, scene: &str, points: &[[f64; 6]])
 /// (Radiance's library, or our own source.cal and tilt.cal).
 fn radtrace(lib: &Path, dir: &Path, scene: &str, points: &[[f64; 6]]) -> Vec<f64> {
     let files =
-        render::shading::PatternFiles::with_path(vec![dir.to_path_buf(), lib.to_path_buf()]);
-    let s = render::run::load(&[dir.join(scene)], &files).unwrap_or_else(|e| panic!("{e}"));
-    let cfg = render::run::Config {
+        radtrace::shading::PatternFiles::with_path(vec![dir.to_path_buf(), lib.to_path_buf()]);
+    let options = radtrace::trace::Options {
+        ds: 0.02,
+        ..Default::default()
+    };
+    let prims = radscene::parse_files(&[dir.join(scene)]).unwrap_or_else(|e| panic!("{e}"));
+    let s = radtrace::Renderer::with_files(&prims, options.clone(), &files)
+        .unwrap_or_else(|e| panic!("{e}"));
+    let cfg = radtrace::run::Config {
         files: vec![],
-        options: render::trace::Options {
-            ds: 0.02,
-            ..Default::default()
-        },
-        quantity: render::run::Quantity::Lux,
+        options,
+        quantity: radtrace::run::Quantity::Lux,
         chunk: 64,
         threads: Some(1),
     };
     let mut out = Vec::new();
-    render::run::trace_stream(&s, &cfg, &mut rays(points).as_bytes(), "rays", &mut out)
-        .unwrap_or_else(|e| panic!("{e}"));
+    radtrace::run::trace_stream(
+        &s,
+        &cfg,
+        &mut rays(points).as_bytes(),
+        "rays",
+        &mut out,
+        &|_| {},
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
     String::from_utf8(out)
         .unwrap()
         .lines()

@@ -1,4 +1,4 @@
-//! The bundled renderer (`render`, the engine of `radtrace`) as a
+//! The bundled renderer (`radtrace`'s library) as a
 //! [`Renderer`] for the checker, run in process. Only with the `cli`
 //! feature, which brings the renderer in.
 
@@ -14,19 +14,21 @@ impl Renderer for Bundled {
     }
 
     fn trace(&self, req: &TraceRequest) -> Result<Vec<[f64; 3]>, String> {
-        use render::run::{Config, Quantity};
-        let files = render::pattern::Files::with_path(vec![
+        use radtrace::run::{Config, Quantity};
+        let files = radtrace::pattern::Files::with_path(vec![
             req.dir.to_path_buf(),
             req.library.to_path_buf(),
         ]);
-        let scene = render::run::load(req.files, &files).map_err(|e| e.to_string())?;
-        let options = render::trace::Options {
+        let prims = radscene::parse_files(req.files).map_err(|e| e.to_string())?;
+        let options = radtrace::trace::Options {
             ab: req.ab,
             ad: check::AMBIENT_DIVISIONS,
             lw: 1e-5,
             st: 0.0,
             ..Default::default()
         };
+        let renderer = radtrace::Renderer::with_files(&prims, options.clone(), &files)
+            .map_err(|e| e.to_string())?;
         let cfg = Config {
             files: req.files.to_vec(),
             options,
@@ -36,8 +38,15 @@ impl Renderer for Bundled {
         };
         let input = check::rays_text(req.rays);
         let mut out = Vec::new();
-        render::run::trace_stream(&scene, &cfg, &mut input.as_bytes(), "rays", &mut out)
-            .map_err(|e| e.to_string())?;
+        radtrace::run::trace_stream(
+            &renderer,
+            &cfg,
+            &mut input.as_bytes(),
+            "rays",
+            &mut out,
+            &|_| {},
+        )
+        .map_err(|e| e.to_string())?;
         check::parse_values(&String::from_utf8_lossy(&out), req.rays.len())
     }
 }

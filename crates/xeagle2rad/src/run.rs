@@ -595,7 +595,7 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
             let paths: Vec<PathBuf> = scene_files.iter().map(|s| dir.join(s)).collect();
             let radiance_opts = format!("{report_string} {}", o.radiance_options.trim());
             let lux = match settings.renderer {
-                RendererKind::Bundled => stages::illuminance(&paths, &ropts, &sensors)?,
+                RendererKind::Bundled => stages::illuminance(dir, &paths, &ropts, &sensors)?,
                 RendererKind::Radiance => stages::illuminance_radiance(
                     dir,
                     &scene_files,
@@ -649,8 +649,8 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
                 }];
                 let (inside, open) = match settings.renderer {
                     RendererKind::Bundled => (
-                        stages::illuminance(&dpaths, &ropts, &sensors)?,
-                        stages::illuminance(&[sky_path], &ropts, &outdoor)?,
+                        stages::illuminance(dir, &dpaths, &ropts, &sensors)?,
+                        stages::illuminance(dir, &[sky_path], &ropts, &outdoor)?,
                     ),
                     RendererKind::Radiance => {
                         let rel =

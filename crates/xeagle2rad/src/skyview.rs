@@ -49,13 +49,11 @@ pub fn fisheye_png(o: &Options, size: u32) -> Result<(Vec<u8>, f64, f64), StageE
     );
     let (text, _) = stages::sky(&req)?;
     let prims = radscene::parse_str(&text, "sky").map_err(err)?;
-    let scene =
-        render::scene::build(&prims, &render::pattern::Files::from_env()).map_err(|e| err(e.0))?;
-    let opts = render::trace::Options {
+    let opts = radtrace::trace::Options {
         dv: true,
-        ..render::trace::Options::default()
+        ..radtrace::trace::Options::default()
     };
-    let tracer = render::trace::Tracer::new(&scene, &opts);
+    let renderer = radtrace::Renderer::new(&prims, opts).map_err(err)?;
     let n = size as usize;
     let mut lum = vec![f64::NAN; n * n];
     for j in 0..n {
@@ -74,7 +72,9 @@ pub fn fisheye_png(o: &Options, size: u32) -> Result<(Vec<u8>, f64, f64), StageE
                 theta.sin() * az.cos(),
                 theta.cos().max(1e-6),
             );
-            let v = tracer.radiance(glam::DVec3::ZERO, d.normalize(), (j * n + i) as u64);
+            let v = renderer
+                .radiance(glam::DVec3::ZERO, d.normalize(), (j * n + i) as u64, 0)
+                .map_err(err)?;
             lum[j * n + i] = 179.0 * (0.265 * v.x + 0.670 * v.y + 0.065 * v.z);
         }
     }

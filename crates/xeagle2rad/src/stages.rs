@@ -242,51 +242,49 @@ pub fn overcast_sky(diffuse_horizontal: f64) -> String {
 }
 
 /// Illuminance (lux) at each sensor from the bundled renderer over scene
-/// files.
+/// files; pattern files (pictures, data) are found in `dir` first, as
+/// Radiance's `.` in RAYPATH finds them where rad runs.
 pub fn illuminance(
+    dir: &Path,
     files: &[std::path::PathBuf],
-    options: &render::trace::Options,
+    options: &radtrace::trace::Options,
     sensors: &[Sensor],
 ) -> Result<Vec<f64>, StageError> {
-    let cfg = render::run::Config {
-        files: files.to_vec(),
-        options: options.clone(),
-        quantity: render::run::Quantity::Lux,
-        chunk: 4096,
-        threads: None,
-    };
-    let mut input = String::new();
-    for s in sensors {
-        input.push_str(&format!(
-            "{} {} {} {} {} {}\n",
-            s.at[0], s.at[1], s.at[2], s.dir[0], s.dir[1], s.dir[2]
-        ));
+    let prims = radscene::parse_files(files).map_err(|e| err("report", e))?;
+    let mut path = vec![dir.to_path_buf()];
+    if let Ok(rp) = std::env::var("RAYPATH") {
+        path.extend(
+            rp.split(':')
+                .filter(|d| !d.is_empty())
+                .map(std::path::PathBuf::from),
+        );
     }
-    let mut out = Vec::new();
-    render::run::run(&cfg, &mut input.as_bytes(), "sensors", &mut out)
+    let lib = library_root();
+    path.push(lib);
+    let pfiles = radtrace::pattern::Files::with_path(path);
+    let r = radtrace::Renderer::with_files(&prims, options.clone(), &pfiles)
         .map_err(|e| err("report", e))?;
-    let text = String::from_utf8_lossy(&out);
+    // One batch: with the irradiance cache, the same records for any
+    // thread count (the renderer's rule for batches).
+    let queries: Vec<radtrace::renderer::Query> = sensors
+        .iter()
+        .enumerate()
+        .map(|(i, s)| radtrace::renderer::Query {
+            irradiance: true,
+            org: glam::DVec3::from_array(s.at),
+            dir: glam::DVec3::from_array(s.dir),
+            pixel: i as u64,
+            sample: 0,
+        })
+        .collect();
     let mut lux = Vec::with_capacity(sensors.len());
-    for line in text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-    {
-        let v: Option<f64> = line.split_whitespace().next().and_then(|w| w.parse().ok());
-        match v {
-            Some(v) if v.is_finite() && v >= 0.0 => lux.push(v),
-            _ => {
-                return Err(err(
-                    "report",
-                    format!("renderer wrote '{line}', expected lux"),
-                ))
-            }
+    for v in r.trace_batch(&queries) {
+        let v = v.map_err(|e| err("report", e))?;
+        let e = radtrace::run::lux(v);
+        if !e.is_finite() || e < 0.0 {
+            return Err(err("report", format!("the renderer gave {e} lux")));
         }
-    }
-    if lux.len() != sensors.len() {
-        return Err(err(
-            "report",
-            format!("{} sensors, {} answers", sensors.len(), lux.len()),
-        ));
+        lux.push(e);
     }
     Ok(lux)
 }
@@ -298,8 +296,8 @@ pub fn illuminance(
 pub fn bundled_options(
     render_opts: &[(String, Vec<String>)],
     extra: &str,
-) -> Result<render::trace::Options, StageError> {
-    let mut o = render::trace::Options::default();
+) -> Result<radtrace::trace::Options, StageError> {
+    let mut o = radtrace::trace::Options::default();
     let mut all: Vec<(String, Vec<String>)> = render_opts.to_vec();
     let words: Vec<&str> = extra.split_whitespace().collect();
     let mut i = 0;
@@ -356,6 +354,9 @@ pub fn bundled_options(
             "-dj" => o.dj = num(opt, a, 0)?,
             "-st" => o.st = num(opt, a, 0)?,
             "-dr" => o.dr = num(opt, a, 0)?.max(0.0) as u32,
+            "-aa" => o.aa = num(opt, a, 0)?.max(0.0),
+            "-ar" => o.ar = num(opt, a, 0)?.max(0.0) as u32,
+            "-as" => o.as_ = num(opt, a, 0)?.max(0.0) as u32,
             _ => {}
         }
     }
