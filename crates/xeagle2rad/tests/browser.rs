@@ -1,0 +1,1014 @@
+//! The web page of `xeagle2rad serve` in a real browser: headless Chromium
+//! driven through chromedriver (W3C WebDriver, spoken here as JSON over
+//! HTTP by a small client, which keeps a WebDriver crate and its TLS stack
+//! out of the build).
+//!
+//! Needs Debian's `chromium` and `chromium-driver`. Without them the tests
+//! fail naming the install command; `XEAGLE2RAD_SKIP_BROWSER=1` skips them
+//! (never under `CI=true`). With `XEAGLE2RAD_SCREENSHOTS=DIR` the panel
+//! pictures of `docs/ui/` are written to DIR (`scripts/ui-screenshots`).
+
+use std::fs;
+use std::io::{BufRead, BufReader, Read, Write};
+use std::net::{SocketAddr, TcpStream};
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Stdio};
+use std::time::{Duration, Instant};
+
+use serde_json::{json, Value};
+
+const CHROMIUM: &str = "/usr/bin/chromium";
+const CHROMEDRIVER: &str = "/usr/bin/chromedriver";
+/// WebDriver's key codes.
+const TAB: &str = "\u{E004}";
+const ENTER: &str = "\u{E007}";
+const SPACE: &str = " ";
+const ELEMENT: &str = "element-6066-11e4-a52e-4f735466cecf";
+
+fn examples() -> PathBuf {
+    testkit::workspace_root().join("examples")
+}
+
+/// Whether the browser tests can run; panics with the remedy if they
+/// cannot and were not told to skip.
+fn browser_available() -> bool {
+    let have = Path::new(CHROMIUM).exists() && Path::new(CHROMEDRIVER).exists();
+    if have {
+        return true;
+    }
+    let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+    if !ci && std::env::var("XEAGLE2RAD_SKIP_BROWSER").is_ok_and(|v| v == "1") {
+        eprintln!("browser tests skipped: XEAGLE2RAD_SKIP_BROWSER=1");
+        return false;
+    }
+    panic!(
+        "{CHROMIUM} or {CHROMEDRIVER} is missing: apt-get install chromium chromium-driver \
+         (or set XEAGLE2RAD_SKIP_BROWSER=1 to skip the browser tests outside CI)"
+    );
+}
+
+// ---- a child process killed on drop ---------------------------------------
+
+struct Proc(Child);
+
+impl Drop for Proc {
+    fn drop(&mut self) {
+        let _ = self.0.kill();
+        let _ = self.0.wait();
+    }
+}
+
+// ---- HTTP/1.1 -------------------------------------------------------------
+
+fn http(addr: SocketAddr, method: &str, path: &str, body: Option<&Value>) -> (u16, Vec<u8>) {
+    let mut s = TcpStream::connect(addr).unwrap();
+    s.set_read_timeout(Some(Duration::from_secs(120))).unwrap();
+    let body = body.map(|b| b.to_string()).unwrap_or_default();
+    write!(
+        s,
+        "{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n\
+         Content-Type: application/json; charset=utf-8\r\nContent-Length: {}\r\n\r\n{body}",
+        body.len()
+    )
+    .unwrap();
+    // chromedriver keeps the connection open whatever the request says, so
+    // the body is read by its length.
+    let mut r = BufReader::new(s);
+    let mut status = 0;
+    let mut length = None;
+    let mut chunked = false;
+    let mut line = String::new();
+    loop {
+        line.clear();
+        r.read_line(&mut line).unwrap();
+        let l = line.trim_end().to_ascii_lowercase();
+        if l.is_empty() {
+            break;
+        }
+        if l.starts_with("http/") {
+            status = l.split_whitespace().nth(1).unwrap().parse().unwrap();
+        } else if let Some(v) = l.strip_prefix("content-length:") {
+            length = v.trim().parse::<usize>().ok();
+        } else if l.starts_with("transfer-encoding:") && l.contains("chunked") {
+            chunked = true;
+        }
+    }
+    let mut b = Vec::new();
+    if let Some(n) = length {
+        b.resize(n, 0);
+        r.read_exact(&mut b).unwrap();
+    } else if chunked {
+        loop {
+            line.clear();
+            r.read_line(&mut line).unwrap();
+            let n = usize::from_str_radix(line.trim(), 16).unwrap_or(0);
+            if n == 0 {
+                break;
+            }
+            let mut c = vec![0; n + 2];
+            r.read_exact(&mut c).unwrap();
+            b.extend_from_slice(&c[..n]);
+        }
+    } else {
+        r.read_to_end(&mut b).unwrap();
+    }
+    (status, b)
+}
+
+// ---- WebDriver ------------------------------------------------------------
+
+/// One browser session behind its own chromedriver.
+struct Browser {
+    addr: SocketAddr,
+    session: String,
+    /// The browser's own process: chromedriver leaves it running if the
+    /// session is not ended, so it is ended here.
+    browser_pid: Option<u64>,
+    _driver: Proc,
+    _profile: tempfile::TempDir,
+}
+
+fn free_port() -> u16 {
+    std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port()
+}
+
+impl Browser {
+    fn start(width: u32, height: u32) -> Browser {
+        let port = free_port();
+        let driver = Proc(
+            Command::new(CHROMEDRIVER)
+                .arg(format!("--port={port}"))
+                .stdout(Stdio::null())
+                .stderr(Stdio::null())
+                .spawn()
+                .expect("chromedriver starts"),
+        );
+        let addr: SocketAddr = ([127, 0, 0, 1], port).into();
+        let t = Instant::now();
+        while TcpStream::connect(addr).is_err() {
+            assert!(
+                t.elapsed() < Duration::from_secs(20),
+                "chromedriver did not listen"
+            );
+            std::thread::sleep(Duration::from_millis(50));
+        }
+        let profile = tempfile::tempdir().unwrap();
+        let args = [
+            "--headless=new".to_string(),
+            "--no-sandbox".into(),
+            "--disable-gpu".into(),
+            "--disable-dev-shm-usage".into(),
+            "--disable-quic".into(),
+            "--no-first-run".into(),
+            "--disable-background-networking".into(),
+            "--disable-component-update".into(),
+            "--disable-sync".into(),
+            "--hide-scrollbars".into(),
+            "--force-device-scale-factor=1".into(),
+            "--lang=en-GB".into(),
+            format!("--window-size={width},{height}"),
+            format!("--user-data-dir={}", profile.path().display()),
+        ];
+        let caps = json!({"capabilities": {"alwaysMatch": {
+            "browserName": "chrome",
+            "goog:chromeOptions": {"binary": CHROMIUM, "args": args}
+        }}});
+        let (status, body) = http(addr, "POST", "/session", Some(&caps));
+        let v: Value = serde_json::from_slice(&body).unwrap();
+        assert_eq!(status, 200, "new session: {v}");
+        let session = v["value"]["sessionId"].as_str().unwrap().to_string();
+        let browser_pid = v["value"]["capabilities"]["goog:processID"].as_u64();
+        Browser {
+            addr,
+            session,
+            browser_pid,
+            _driver: driver,
+            _profile: profile,
+        }
+    }
+
+    fn cmd(&self, method: &str, path: &str, body: Option<Value>) -> Value {
+        let p = format!("/session/{}{path}", self.session);
+        let body = body.or_else(|| (method == "POST").then(|| json!({})));
+        let (status, b) = http(self.addr, method, &p, body.as_ref());
+        let v: Value = serde_json::from_slice(&b).unwrap_or(Value::Null);
+        assert_eq!(status, 200, "{method} {path}: {v}");
+        v["value"].clone()
+    }
+
+    fn goto(&self, url: &str) {
+        self.cmd("POST", "/url", Some(json!({"url": url})));
+    }
+
+    fn find(&self, css: &str) -> String {
+        let v = self.cmd(
+            "POST",
+            "/element",
+            Some(json!({"using": "css selector", "value": css})),
+        );
+        v[ELEMENT].as_str().unwrap().to_string()
+    }
+
+    fn click(&self, css: &str) {
+        let e = self.find(css);
+        self.cmd("POST", &format!("/element/{e}/click"), None);
+    }
+
+    /// Replaces a text field's value by typing, then leaves it with Tab
+    /// (its change event: the page validates then).
+    fn type_into(&self, css: &str, text: &str) {
+        let e = self.find(css);
+        self.cmd("POST", &format!("/element/{e}/clear"), None);
+        self.cmd(
+            "POST",
+            &format!("/element/{e}/value"),
+            Some(json!({"text": format!("{text}{TAB}")})),
+        );
+    }
+
+    fn js(&self, script: &str, args: Value) -> Value {
+        self.cmd(
+            "POST",
+            "/execute/sync",
+            Some(json!({"script": script, "args": args})),
+        )
+    }
+
+    /// Key presses as the keyboard sends them, to whatever has the focus.
+    fn keys(&self, keys: &[&str]) {
+        let mut actions = Vec::new();
+        for k in keys {
+            actions.push(json!({"type": "keyDown", "value": k}));
+            actions.push(json!({"type": "keyUp", "value": k}));
+        }
+        self.cmd(
+            "POST",
+            "/actions",
+            Some(json!({"actions": [{"type": "key", "id": "keyboard", "actions": actions}]})),
+        );
+    }
+
+    fn text(&self, css: &str) -> String {
+        self.js(
+            "const e = document.querySelector(arguments[0]); return e ? e.textContent : null;",
+            json!([css]),
+        )
+        .as_str()
+        .unwrap_or("")
+        .to_string()
+    }
+
+    /// Waits (bounded) until `script` returns true.
+    fn wait(&self, what: &str, within: Duration, script: &str) {
+        let t = Instant::now();
+        loop {
+            if self.js(script, json!([])) == json!(true) {
+                return;
+            }
+            if t.elapsed() > within {
+                let errors = self.js(
+                    "return [...document.querySelectorAll('.error')].map(e => e.id + ': ' + e.textContent).filter(t => !t.endsWith(': '));",
+                    json!([]),
+                );
+                panic!(
+                    "{what}: not within {within:?}; message '{}', errors {errors}, log:\n{}",
+                    self.text("#message"),
+                    self.text("#log")
+                );
+            }
+            std::thread::sleep(Duration::from_millis(100));
+        }
+    }
+
+    /// A PNG of one element, written into `dir/name` when screenshots are
+    /// asked for.
+    fn shot(&self, css: &str, name: &str) {
+        let Some(dir) = std::env::var_os("XEAGLE2RAD_SCREENSHOTS") else {
+            return;
+        };
+        let e = self.find(css);
+        self.js(
+            "arguments[0].scrollIntoView({block: 'start'});",
+            json!([{ELEMENT: e}]),
+        );
+        let b64 = self.cmd("GET", &format!("/element/{e}/screenshot"), None);
+        let png = base64_decode(b64.as_str().unwrap());
+        assert_eq!(&png[..4], b"\x89PNG");
+        fs::write(Path::new(&dir).join(name), png).unwrap();
+    }
+}
+
+impl Drop for Browser {
+    fn drop(&mut self) {
+        let p = format!("/session/{}", self.session);
+        let _ = std::panic::catch_unwind(|| http(self.addr, "DELETE", &p, None));
+        if let Some(pid) = self.browser_pid {
+            if Path::new(&format!("/proc/{pid}")).exists() {
+                let _ = Command::new("kill").arg(pid.to_string()).status();
+            }
+        }
+    }
+}
+
+fn base64_decode(s: &str) -> Vec<u8> {
+    let val = |c: u8| -> u32 {
+        match c {
+            b'A'..=b'Z' => u32::from(c - b'A'),
+            b'a'..=b'z' => u32::from(c - b'a') + 26,
+            b'0'..=b'9' => u32::from(c - b'0') + 52,
+            b'+' => 62,
+            _ => 63,
+        }
+    };
+    let bytes: Vec<u8> = s.bytes().filter(|c| !b"=\r\n".contains(c)).collect();
+    let mut out = Vec::with_capacity(bytes.len() * 3 / 4);
+    for chunk in bytes.chunks(4) {
+        let mut n = 0u32;
+        for (i, c) in chunk.iter().enumerate() {
+            n |= val(*c) << (18 - 6 * i);
+        }
+        let k = chunk.len() - 1;
+        out.extend_from_slice(&n.to_be_bytes()[1..1 + k]);
+    }
+    out
+}
+
+// ---- the server -------------------------------------------------------------
+
+struct Served {
+    _proc: Proc,
+    url: String,
+    dir: PathBuf,
+    _tmp: tempfile::TempDir,
+}
+
+/// `xeagle2rad serve` over a test-room project with no options file yet.
+fn serve_testroom() -> Served {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path().join("project");
+    fs::create_dir(&dir).unwrap();
+    fs::copy(
+        examples().join("testroom/testroom.asc"),
+        dir.join("testroom.asc"),
+    )
+    .unwrap();
+    fs::copy(examples().join("materials.rad"), dir.join("materials.rad")).unwrap();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_xeagle2rad"))
+        .arg("serve")
+        .arg(&dir)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut line)
+        .unwrap();
+    assert!(line.starts_with("http://127.0.0.1:"), "{line}");
+    Served {
+        _proc: Proc(child),
+        url: line.trim().to_string(),
+        dir,
+        _tmp: tmp,
+    }
+}
+
+/// The page loaded and its first read of the options done.
+fn open_page(b: &Browser, s: &Served) {
+    b.goto(&s.url);
+    b.wait(
+        "the page reads the project",
+        Duration::from_secs(20),
+        "return document.getElementById('saved-state').textContent !== '';",
+    );
+}
+
+/// A checkbox set to `on` by clicking it (as a user does) if it is not.
+fn set_checkbox(b: &Browser, css: &str, on: bool) {
+    let now = b.js(
+        "return document.querySelector(arguments[0]).checked;",
+        json!([css]),
+    );
+    if now != json!(on) {
+        b.click(css);
+    }
+}
+
+/// Sets a date or time input: their typed form depends on the browser's
+/// locale, so the value is set as the picker would set it, with its
+/// change event.
+fn set_picker(b: &Browser, css: &str, value: &str) {
+    b.js(
+        "const e = document.querySelector(arguments[0]); e.value = arguments[1];
+         e.dispatchEvent(new Event('input', {bubbles: true}));
+         e.dispatchEvent(new Event('change', {bubbles: true}));",
+        json!([css, value]),
+    );
+}
+
+fn open_panel(b: &Browser, id: &str) {
+    let open = b.js(
+        "return document.getElementById(arguments[0]).open;",
+        json!([id]),
+    );
+    if open != json!(true) {
+        b.click(&format!("#{id} > summary"));
+    }
+    assert_eq!(
+        b.js(
+            "return document.getElementById(arguments[0]).open;",
+            json!([id])
+        ),
+        json!(true),
+        "{id} opens on a click of its summary"
+    );
+}
+
+/// The report file's illuminance row: lit, dark, min, mean, max, uniformity.
+fn report_row(md: &str) -> Vec<String> {
+    let mut lines = md.lines();
+    lines
+        .by_ref()
+        .find(|l| l.starts_with("| sensors lit |"))
+        .expect("the report has an illuminance table");
+    lines.next();
+    let row = lines.next().unwrap();
+    row.split('|')
+        .map(str::trim)
+        .filter(|c| !c.is_empty())
+        .map(String::from)
+        .collect()
+}
+
+fn stats_of(lux_file: &str) -> (usize, f64, f64, f64) {
+    let lux: Vec<f64> = lux_file
+        .lines()
+        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
+        .map(|l| l.split_whitespace().nth(3).unwrap().parse().unwrap())
+        .collect();
+    let lit: Vec<f64> = lux.iter().copied().filter(|e| *e > 0.0).collect();
+    let min = lit.iter().copied().fold(f64::INFINITY, f64::min);
+    let max = lit.iter().copied().fold(0.0, f64::max);
+    let mean = lit.iter().sum::<f64>() / lit.len() as f64;
+    (lit.len(), min, mean, max)
+}
+
+const LATITUDE_ERROR: &str =
+    "daylight.latitude: 95 is out of range, allowed -90 to 90 degrees, south negative";
+
+/// The thesis's case end to end: defaults, 4 June 11:00 Perez sky without
+/// sun, the test room, Save, Convert and Render, the numbers as the report
+/// states them; then latitude 95 shows its error and saves nothing.
+#[test]
+fn thesis_case_from_defaults_to_the_reports_numbers() {
+    if !browser_available() {
+        return;
+    }
+    let s = serve_testroom();
+    let b = Browser::start(1200, 1800);
+    open_page(&b, &s);
+    assert_eq!(
+        b.text("#saved-state"),
+        "(not saved yet: defaults)",
+        "a project without an options file starts from the defaults"
+    );
+
+    b.click("#btn-defaults");
+    b.wait(
+        "Defaults",
+        Duration::from_secs(10),
+        "return document.getElementById('message').textContent === 'Defaults loaded (not saved).';",
+    );
+    b.shot("#options > fieldset.main-window", "image.png");
+
+    // Daylight: the overcast Perez case of 4 June 11:00.
+    open_panel(&b, "panel-daylight");
+    b.click("#f-daylight-sky option[value=perez]");
+    set_checkbox(&b, "#f-daylight-sun", false);
+    set_checkbox(&b, "#f-daylight-use_today", false);
+    set_picker(&b, "#f-daylight-date", "2001-06-04");
+    set_picker(&b, "#f-daylight-time", "11:00");
+    b.type_into("#f-daylight-turbidity", "-4.5");
+    b.click("#btn-sky");
+    b.wait(
+        "the sky preview",
+        Duration::from_secs(30),
+        "const i = document.getElementById('sky-img');
+         return !document.getElementById('sky-figure').hidden && i.complete && i.naturalWidth === 160;",
+    );
+    let range = b.text("#sky-range");
+    assert!(range.starts_with("Sky luminance "), "{range}");
+    assert_eq!(b.text("#e-daylight"), "", "no error for the thesis's case");
+    b.shot("#panel-daylight", "daylight.png");
+
+    open_panel(&b, "panel-detail");
+    b.click("#f-detail-quality option[value=low]");
+    b.shot("#panel-detail", "detail.png");
+
+    open_panel(&b, "panel-background");
+    b.type_into("#f-background-rgb-2", "0.7");
+    let swatch = b.js(
+        "return getComputedStyle(document.getElementById('swatch')).backgroundColor;",
+        json!([]),
+    );
+    assert_eq!(
+        swatch,
+        json!("rgb(128, 128, 179)"),
+        "the swatch shows the RGB"
+    );
+    b.shot("#panel-background", "backgrounds.png");
+
+    // Report: a 1 m grid, one bounce, so the run stays short.
+    open_panel(&b, "panel-report");
+    b.type_into("#f-report-spacing", "1");
+    b.type_into("#f-report-bounces", "1");
+    b.shot("#panel-report", "report.png");
+
+    // Files: the test room and its materials.
+    open_panel(&b, "panel-files");
+    b.type_into("#f-files-model", "testroom.asc");
+    b.type_into("#f-files-materials", "materials.rad");
+    b.shot("#panel-files", "files.png");
+
+    // Misc: the bounding box filled from the model with one click (of the
+    // saved model: see bounding_box_of_the_model_named_in_the_form).
+    b.click("#btn-save");
+    b.wait(
+        "Save",
+        Duration::from_secs(10),
+        "return document.getElementById('message').textContent === 'Saved xeagle2rad.toml.';",
+    );
+    open_panel(&b, "panel-misc");
+    b.click("#btn-bbox");
+    b.wait(
+        "the bounding box from the model",
+        Duration::from_secs(20),
+        "return document.getElementById('f-misc-bbox_max-0').value !== '';",
+    );
+    let bbox = b.js(
+        "return [0,1,2].map(j => [Number(document.getElementById('f-misc-bbox_min-' + j).value),
+                                  Number(document.getElementById('f-misc-bbox_max-' + j).value)]);",
+        json!([]),
+    );
+    for (j, hi) in [4.0, 4.0, 3.0].iter().enumerate() {
+        let lo = bbox[j][0].as_f64().unwrap();
+        let h = bbox[j][1].as_f64().unwrap();
+        assert!(lo.abs() < 1e-6 && (h - hi).abs() < 1e-6, "bbox {bbox}");
+    }
+    b.shot("#panel-misc", "misc.png");
+
+    // View: the test room's view from the north-west corner.
+    open_panel(&b, "panel-view");
+    b.click("#btn-add-view");
+    b.wait(
+        "a view is added",
+        Duration::from_secs(5),
+        "return document.getElementById('f-view0-eye-0') !== null;",
+    );
+    for (k, v) in [("eye", [0.4, 3.6, 1.5]), ("focus", [2.0, 0.0, 1.2])] {
+        for (j, x) in v.iter().enumerate() {
+            b.type_into(&format!("#f-view0-{k}-{j}"), &x.to_string());
+        }
+    }
+    b.type_into("#f-view0-xvista", "75");
+    b.type_into("#f-view0-yvista", "53");
+    b.shot("#panel-view", "view.png");
+
+    b.click("#btn-save");
+    b.wait(
+        "Save",
+        Duration::from_secs(10),
+        "return document.getElementById('message').textContent === 'Saved xeagle2rad.toml.';",
+    );
+    let saved = fs::read_to_string(s.dir.join("xeagle2rad.toml")).unwrap();
+    let o = xeagle2rad::options::parse(&saved, "xeagle2rad.toml").unwrap();
+    assert_eq!((o.month, o.day, o.hour, o.minute), (6, 4, 11, 0), "{saved}");
+    assert!(!o.sun && !o.use_today && o.use_daylight, "{saved}");
+    assert_eq!(o.sky, xeagle2rad::options::SkyKind::Perez);
+    assert_eq!(o.turbidity, -4.5);
+    assert_eq!(o.model.as_deref(), Some("testroom.asc"));
+    assert_eq!(o.materials, ["materials.rad"]);
+    // (report.bounces: see save_then_read_gives_back_every_field.)
+    assert_eq!(o.grid_spacing, 1.0);
+    assert_eq!(o.views.len(), 1);
+
+    b.click("#btn-both");
+    let t = Instant::now();
+    b.wait(
+        "Convert and Render",
+        Duration::from_secs(90),
+        "const m = document.getElementById('message').textContent;
+         if (m.startsWith('Failed') || m === 'Cancelled.') throw new Error(m);
+         return m === 'Done.' && !document.getElementById('numbers').hidden;",
+    );
+    eprintln!(
+        "Convert and Render in the page: {:.1} s",
+        t.elapsed().as_secs_f64()
+    );
+    for stage in ["geometry", "materials", "sky", "rif", "report"] {
+        assert_eq!(
+            b.js(
+                "const p = document.getElementById(arguments[0]); return p.hasAttribute('value') && p.value === 1;",
+                json!([format!("p-{stage}")])
+            ),
+            json!(true),
+            "the {stage} bar is full"
+        );
+    }
+    b.shot("#job", "job.png");
+
+    // The numbers shown are the report file's, as it states them.
+    let md = fs::read_to_string(s.dir.join("testroom_report.md")).unwrap();
+    assert!(md.contains("4 June 11:00"), "{md}");
+    let row = report_row(&md);
+    let shown: Vec<String> = ["lit", "dark", "min", "mean", "max", "uniformity"]
+        .iter()
+        .map(|k| b.text(&format!("#n-{k}")))
+        .collect();
+    assert_eq!(shown, row, "page against {md}");
+    // And the report's numbers are those of its illuminance file (lux),
+    // within the 0.05 of their one-decimal rounding.
+    let (lit, min, mean, max) =
+        stats_of(&fs::read_to_string(s.dir.join("testroom_illuminance.txt")).unwrap());
+    assert_eq!(shown[0], lit.to_string());
+    for (cell, x) in [(&shown[2], min), (&shown[3], mean), (&shown[4], max)] {
+        let v: f64 = cell.parse().unwrap();
+        assert!((v - x).abs() <= 0.05 + 1e-9, "{cell} against {x} lux");
+    }
+    assert!(min > 0.0 && max < 100_000.0, "{min}..{max} lux");
+
+    // A bad value: its error, exactly the options file's, and no save.
+    let before = fs::read(s.dir.join("xeagle2rad.toml")).unwrap();
+    b.type_into("#f-daylight-latitude", "95");
+    b.wait(
+        "the latitude error",
+        Duration::from_secs(10),
+        "return document.getElementById('e-daylight').textContent !== '';",
+    );
+    assert_eq!(b.text("#e-daylight"), LATITUDE_ERROR);
+    assert_eq!(
+        b.js(
+            "return document.getElementById('f-daylight-latitude').getAttribute('aria-invalid');",
+            json!([])
+        ),
+        json!("true")
+    );
+    b.shot("#panel-daylight", "daylight-error.png");
+    b.click("#btn-save");
+    b.wait(
+        "the refused save",
+        Duration::from_secs(10),
+        "return document.getElementById('message').textContent.startsWith('Not saved');",
+    );
+    assert_eq!(b.text("#message"), format!("Not saved: {LATITUDE_ERROR}"));
+    assert_eq!(b.text("#e-daylight"), LATITUDE_ERROR);
+    assert_eq!(
+        fs::read(s.dir.join("xeagle2rad.toml")).unwrap(),
+        before,
+        "the options file changed"
+    );
+
+    // Last, so that everything above is checked first: the run's picture,
+    // false-colour plan and isolux drawing are shown.
+    let pictures = b.js(
+        "return [...document.querySelectorAll('#pictures img')].map(i => [i.alt, i.complete && i.naturalWidth > 0]);",
+        json!([]),
+    );
+    b.shot("#results", "results.png");
+    for want in [
+        "testroom_v1.png",
+        "testroom_plan.png",
+        "testroom_isolux.svg",
+    ] {
+        assert!(
+            pictures
+                .as_array()
+                .unwrap()
+                .iter()
+                .any(|p| p[0] == json!(want) && p[1] == json!(true)),
+            "the results show no {want}: {pictures}; the report says:\n{md}"
+        );
+    }
+}
+
+/// The Misc panel's one-click bounding box takes the model the Files panel
+/// names, saved or not yet (xradconvert's Min/Max XYZ buttons read the
+/// model the window shows).
+#[test]
+fn bounding_box_of_the_model_named_in_the_form() {
+    if !browser_available() {
+        return;
+    }
+    let s = serve_testroom();
+    let b = Browser::start(1200, 1000);
+    open_page(&b, &s);
+    open_panel(&b, "panel-files");
+    b.type_into("#f-files-model", "testroom.asc");
+    open_panel(&b, "panel-misc");
+    b.click("#btn-bbox");
+    b.wait(
+        "the bounding box of the model in the form (not saved)",
+        Duration::from_secs(20),
+        "return document.getElementById('f-misc-bbox_max-0').value === '4';",
+    );
+    assert!(
+        !s.dir.join("xeagle2rad.toml").exists(),
+        "the button saved the options file"
+    );
+}
+
+/// Save writes every field of the form: Read afterwards shows each field
+/// as it was typed, none back at its default.
+#[test]
+fn save_then_read_gives_back_every_field() {
+    if !browser_available() {
+        return;
+    }
+    let s = serve_testroom();
+    let b = Browser::start(1200, 1000);
+    open_page(&b, &s);
+    b.js(
+        "for (const d of document.querySelectorAll('details')) d.open = true;",
+        json!([]),
+    );
+    open_panel(&b, "panel-view");
+    b.click("#btn-add-view");
+    b.wait(
+        "a view is added",
+        Duration::from_secs(5),
+        "return document.getElementById('f-view0-eye-0') !== null;",
+    );
+    // A value unlike its default in every text field.
+    let typed: [(&str, &str); 26] = [
+        ("#f-image-xres", "96"),
+        ("#f-image-yres", "72"),
+        ("#f-image-exposure", "2"),
+        ("#f-image-indirect", "2"),
+        ("#f-daylight-latitude", "51.5"),
+        ("#f-daylight-longitude", "0.12"),
+        ("#f-daylight-meridian", "0"),
+        ("#f-daylight-elevation", "0.02"),
+        ("#f-daylight-turbidity", "-4.5"),
+        ("#f-background-rgb-0", "0.25"),
+        ("#f-misc-radiance_options", "-aa 0.2"),
+        ("#f-report-height", "0.7"),
+        ("#f-report-spacing", "1"),
+        ("#f-report-bounces", "1"),
+        ("#f-files-model", "testroom.asc"),
+        ("#f-files-name", "room"),
+        ("#f-files-materials", "materials.rad"),
+        ("#f-view0-name", "desk"),
+        ("#f-view0-eye-0", "0.4"),
+        ("#f-view0-eye-1", "3.6"),
+        ("#f-view0-eye-2", "1.5"),
+        ("#f-view0-focus-0", "2"),
+        ("#f-view0-focus-1", "0"),
+        ("#f-view0-focus-2", "1.2"),
+        ("#f-view0-xvista", "75"),
+        ("#f-view0-yvista", "53"),
+    ];
+    for (css, v) in typed {
+        b.type_into(css, v);
+    }
+    let snapshot = "return [...document.querySelectorAll('#options input, #options select')]
+                      .map(e => e.id + '=' + (e.type === 'checkbox' ? e.checked : e.value));";
+    let before = b.js(snapshot, json!([]));
+    b.click("#btn-save");
+    b.wait(
+        "Save",
+        Duration::from_secs(10),
+        "return document.getElementById('message').textContent === 'Saved xeagle2rad.toml.';",
+    );
+    b.click("#btn-defaults");
+    b.wait(
+        "Defaults",
+        Duration::from_secs(10),
+        "return document.getElementById('f-image-xres').value === '192';",
+    );
+    b.click("#btn-read");
+    b.wait(
+        "Read",
+        Duration::from_secs(10),
+        "return document.getElementById('f-image-xres').value === '96';",
+    );
+    let after = b.js(snapshot, json!([]));
+    let lost: Vec<String> = before
+        .as_array()
+        .unwrap()
+        .iter()
+        .zip(after.as_array().unwrap())
+        .filter(|(x, y)| x != y)
+        .map(|(x, y)| format!("typed {x}, read back {y}"))
+        .collect();
+    assert!(
+        lost.is_empty(),
+        "fields lost by Save (the file:\n{}):\n{}",
+        fs::read_to_string(s.dir.join("xeagle2rad.toml")).unwrap(),
+        lost.join("\n")
+    );
+}
+
+/// Tab and Enter/Space only: a toolbar button, a panel, a checkbox, a
+/// panel's button.
+#[test]
+fn keyboard_alone_reaches_and_works_the_controls() {
+    if !browser_available() {
+        return;
+    }
+    let s = serve_testroom();
+    let b = Browser::start(1200, 1000);
+    open_page(&b, &s);
+    b.js("document.activeElement.blur(); window.focus();", json!([]));
+    let focused = "const e = document.activeElement;
+                   return e ? (e.id || (e.tagName === 'SUMMARY' ? 'summary:' + e.parentElement.id : e.tagName)) : '';";
+    let tab_to = |target: &str| {
+        for _ in 0..80 {
+            b.keys(&[TAB]);
+            if b.js(focused, json!([])) == json!(target) {
+                return;
+            }
+        }
+        panic!("Tab never reached {target}");
+    };
+
+    tab_to("btn-defaults");
+    b.keys(&[SPACE]);
+    b.wait(
+        "Defaults by Space",
+        Duration::from_secs(10),
+        "return document.getElementById('message').textContent === 'Defaults loaded (not saved).';",
+    );
+
+    tab_to("summary:panel-daylight");
+    b.keys(&[ENTER]);
+    assert_eq!(
+        b.js(
+            "return document.getElementById('panel-daylight').open;",
+            json!([])
+        ),
+        json!(true),
+        "Enter on the summary opens the panel"
+    );
+    tab_to("f-daylight-sun");
+    let before = b.js(
+        "return document.getElementById('f-daylight-sun').checked;",
+        json!([]),
+    );
+    b.keys(&[SPACE]);
+    let after = b.js(
+        "return document.getElementById('f-daylight-sun').checked;",
+        json!([]),
+    );
+    assert_ne!(before, after, "Space toggles the checkbox");
+
+    tab_to("btn-sky");
+    b.keys(&[ENTER]);
+    b.wait(
+        "the sky preview by Enter",
+        Duration::from_secs(30),
+        "return !document.getElementById('sky-figure').hidden;",
+    );
+
+    // The panel closes again from the keyboard.
+    // Shift+Tab, backwards.
+    let mut back = 0;
+    while b.js(focused, json!([])) != json!("summary:panel-daylight") {
+        b.cmd(
+            "POST",
+            "/actions",
+            Some(json!({"actions": [{"type": "key", "id": "kb2", "actions": [
+                {"type": "keyDown", "value": "\u{E008}"},
+                {"type": "keyDown", "value": TAB},
+                {"type": "keyUp", "value": TAB},
+                {"type": "keyUp", "value": "\u{E008}"}
+            ]}]})),
+        );
+        back += 1;
+        assert!(
+            back < 40,
+            "Shift+Tab never came back to the Daylight summary"
+        );
+    }
+    b.keys(&[SPACE]);
+    assert_eq!(
+        b.js(
+            "return document.getElementById('panel-daylight').open;",
+            json!([])
+        ),
+        json!(false),
+        "Space on the summary closes the panel"
+    );
+    // Focus is visible where it is.
+    let outline = b.js(
+        "return getComputedStyle(document.activeElement).outlineStyle;",
+        json!([]),
+    );
+    assert_eq!(
+        outline,
+        json!("solid"),
+        "the focused control shows an outline"
+    );
+}
+
+/// Every field a user can fill has a name a screen reader says, views
+/// included.
+#[test]
+fn every_field_has_an_accessible_label() {
+    if !browser_available() {
+        return;
+    }
+    let s = serve_testroom();
+    let b = Browser::start(1200, 1000);
+    open_page(&b, &s);
+    open_panel(&b, "panel-view");
+    b.click("#btn-add-view");
+    b.wait(
+        "a view is added",
+        Duration::from_secs(5),
+        "return document.getElementById('f-view0-eye-0') !== null;",
+    );
+    let unlabelled = b.js(
+        r#"const name = (e) => {
+             const t = (x) => (x || '').trim();
+             if (t(e.getAttribute('aria-labelledby'))) {
+               const ids = e.getAttribute('aria-labelledby').split(/\s+/);
+               const s = ids.map(i => document.getElementById(i)).filter(x => x).map(x => x.textContent).join(' ');
+               if (t(s)) return s;
+             }
+             if (t(e.getAttribute('aria-label'))) return e.getAttribute('aria-label');
+             if (e.id) {
+               const l = document.querySelector(`label[for="${CSS.escape(e.id)}"]`);
+               if (l && t(l.textContent)) return l.textContent;
+             }
+             const wrap = e.closest('label');
+             if (wrap && t(wrap.textContent)) return wrap.textContent;
+             return '';
+           };
+           const all = [...document.querySelectorAll('input, select, textarea, progress')]
+             .filter(e => e.type !== 'hidden');
+           if (all.length < 40) return ['only ' + all.length + ' fields found'];
+           return all.filter(e => !name(e)).map(e => e.id || e.outerHTML);"#,
+        json!([]),
+    );
+    assert_eq!(unlabelled, json!([]), "fields without an accessible name");
+    // Buttons say what they do.
+    let nameless = b.js(
+        "return [...document.querySelectorAll('button')].filter(e => !e.textContent.trim() && !e.getAttribute('aria-label')).map(e => e.outerHTML);",
+        json!([]),
+    );
+    assert_eq!(nameless, json!([]));
+}
+
+/// 200 % zoom: a 1280 px window seen at twice the size is 640 CSS px wide;
+/// with every panel open and a view added nothing may overflow sideways.
+#[test]
+fn readable_at_200_percent_zoom() {
+    if !browser_available() {
+        return;
+    }
+    let s = serve_testroom();
+    let b = Browser::start(640, 900);
+    open_page(&b, &s);
+    open_panel(&b, "panel-view");
+    b.click("#btn-add-view");
+    b.js(
+        "for (const d of document.querySelectorAll('details')) d.open = true;
+         document.getElementById('log').textContent = 'a long log line without spaces: ' + 'x'.repeat(300);",
+        json!([]),
+    );
+    let width = b.js("return document.documentElement.clientWidth;", json!([]));
+    assert!(width.as_i64().unwrap() <= 640, "viewport {width}");
+    let overflow = b.js(
+        "const w = document.documentElement.clientWidth;
+         const wide = [...document.querySelectorAll('body *')]
+           .filter(e => e.getBoundingClientRect().right > w + 0.5 && getComputedStyle(e).display !== 'none')
+           .map(e => e.id || e.tagName + '.' + e.className);
+         return {scroll: document.documentElement.scrollWidth, client: w, wide: wide.slice(0, 10)};",
+        json!([]),
+    );
+    assert!(
+        overflow["scroll"].as_i64() <= overflow["client"].as_i64(),
+        "horizontal overflow at 200 %: {overflow}"
+    );
+    assert_eq!(overflow["wide"], json!([]), "{overflow}");
+    // The same with CSS zoom 2 on a 1280 px window.
+    drop(b);
+    let b = Browser::start(1280, 900);
+    open_page(&b, &s);
+    open_panel(&b, "panel-view");
+    b.click("#btn-add-view");
+    b.js(
+        "for (const d of document.querySelectorAll('details')) d.open = true;
+         document.documentElement.style.zoom = '2';",
+        json!([]),
+    );
+    let r = b.js(
+        "return [document.documentElement.scrollWidth, document.documentElement.clientWidth];",
+        json!([]),
+    );
+    assert!(r[0].as_i64() <= r[1].as_i64(), "CSS zoom 2: {r}");
+}
