@@ -285,8 +285,16 @@ impl Browser {
     }
 
     /// A PNG of one element, written into `dir/name` when screenshots are
-    /// asked for.
+    /// asked for; no focus ring in it.
     fn shot(&self, css: &str, name: &str) {
+        if std::env::var_os("XEAGLE2RAD_SCREENSHOTS").is_some() {
+            self.js("document.activeElement.blur();", json!([]));
+        }
+        self.shot_focused(css, name);
+    }
+
+    /// [`Browser::shot`] with the focus where it is.
+    fn shot_focused(&self, css: &str, name: &str) {
         let Some(dir) = std::env::var_os("XEAGLE2RAD_SCREENSHOTS") else {
             return;
         };
@@ -483,6 +491,7 @@ fn thesis_case_from_defaults_to_the_reports_numbers() {
         Duration::from_secs(10),
         "return document.getElementById('message').textContent === 'Defaults loaded (not saved).';",
     );
+    b.shot("body", "overview.png");
     b.shot("#options > fieldset.main-window", "image.png");
 
     // Daylight: the overcast Perez case of 4 June 11:00.
@@ -657,7 +666,7 @@ fn thesis_case_from_defaults_to_the_reports_numbers() {
         ),
         json!("true")
     );
-    b.shot("#panel-daylight", "daylight-error.png");
+    b.shot_focused("#panel-daylight", "daylight-error.png");
     b.click("#btn-save");
     b.wait(
         "the refused save",
