@@ -821,6 +821,38 @@ fn save_then_read_gives_back_every_field() {
     );
 }
 
+/// The "use today" trap: a sun that is down at the chosen time is said as
+/// a warning beside the fields, and goes when the time is a daytime one.
+#[test]
+fn a_sun_below_the_horizon_is_a_warning() {
+    if !browser_available() {
+        return;
+    }
+    let s = serve_testroom();
+    let b = Browser::start(1200, 1000);
+    open_page(&b, &s);
+    open_panel(&b, "panel-daylight");
+    set_checkbox(&b, "#f-daylight-use_today", false);
+    set_picker(&b, "#f-daylight-date", "2001-06-04");
+    set_picker(&b, "#f-daylight-time", "22:00");
+    b.wait(
+        "the sun-down warning",
+        Duration::from_secs(10),
+        "return document.getElementById('w-daylight').textContent !== '';",
+    );
+    assert_eq!(
+        b.text("#w-daylight"),
+        "Warning: the sun is down at 22:00 on 4/6: the sky will be dark"
+    );
+    set_picker(&b, "#f-daylight-time", "11:00");
+    b.wait(
+        "the warning goes",
+        Duration::from_secs(10),
+        "return document.getElementById('w-daylight').textContent === '';",
+    );
+    assert_eq!(b.text("#e-daylight"), "");
+}
+
 /// Tab and Enter/Space only: a toolbar button, a panel, a checkbox, a
 /// panel's button.
 #[test]

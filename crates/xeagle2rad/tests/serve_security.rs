@@ -141,7 +141,11 @@ fn http(
 ) -> Reply {
     let mut s = TcpStream::connect(addr).unwrap();
     s.set_read_timeout(Some(Duration::from_secs(60))).unwrap();
-    let mut req = format!("{method} {path} HTTP/1.1\r\nHost: {addr}\r\nConnection: close\r\n");
+    let mut req = format!("{method} {path} HTTP/1.1\r\n");
+    if !headers.iter().any(|(k, _)| k.eq_ignore_ascii_case("host")) {
+        req.push_str(&format!("Host: {addr}\r\n"));
+    }
+    req.push_str("Connection: close\r\n");
     for (k, v) in headers {
         req.push_str(&format!("{k}: {v}\r\n"));
     }
@@ -358,7 +362,7 @@ fn changes_need_the_token_and_our_own_origin() {
         let body = body.to_string();
         let b = body.as_bytes();
         let json = ("Content-Type", "application/json");
-        let refused: [(&str, Vec<(&str, &str)>); 5] = [
+        let refused: [(&str, Vec<(&str, &str)>); 6] = [
             ("no token", vec![json, ("Origin", &origin)]),
             (
                 "a wrong token",
@@ -376,6 +380,10 @@ fn changes_need_the_token_and_our_own_origin() {
                     ("x-xeagle2rad-token", &token),
                     ("Origin", "http://evil.example"),
                 ],
+            ),
+            (
+                "Origin null (a sandboxed or file: page)",
+                vec![json, ("x-xeagle2rad-token", &token), ("Origin", "null")],
             ),
             (
                 "a look-alike Origin",
@@ -532,4 +540,41 @@ fn shell_metacharacters_reach_no_shell() {
     // A mode that is no mode is refused before anything runs.
     let r = s.post("/api/run", &json!({"mode": "both; touch x"}));
     assert_eq!(r.status, 400);
+}
+
+/// DNS rebinding: a page at http://evil.example:PORT whose name is made to
+/// resolve to 127.0.0.1 is, to the browser, same-origin with itself, so it
+/// may read every reply. The server must answer only requests addressed
+/// to itself by Host (127.0.0.1:PORT or localhost:PORT), reads included.
+#[test]
+fn requests_for_a_foreign_host_are_refused() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = project(tmp.path());
+    fs::write(dir.join("inside.txt"), "inside").unwrap();
+    let s = Served::start(&dir, &[]);
+    let port = s.addr.port();
+    for ok in [format!("127.0.0.1:{port}"), format!("localhost:{port}")] {
+        let r = http(s.addr, "GET", "/files/inside.txt", &[("Host", &ok)], b"");
+        assert_eq!(r.status, 200, "Host {ok}");
+    }
+    let evil = format!("evil.example:{port}");
+    for path in [
+        "/",
+        "/files/inside.txt",
+        "/api/options",
+        "/api/defaults",
+        "/api/report",
+    ] {
+        let r = http(s.addr, "GET", path, &[("Host", &evil)], b"");
+        let body = String::from_utf8_lossy(&r.body);
+        assert!(
+            r.status == 421 || r.status == 403,
+            "GET {path} with Host {evil}: status {} {body}",
+            r.status
+        );
+        assert!(
+            !body.contains("inside") && !body.contains("xeagle2rad-token"),
+            "{path}: {body}"
+        );
+    }
 }
