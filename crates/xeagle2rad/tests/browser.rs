@@ -1018,7 +1018,14 @@ fn readable_at_200_percent_zoom() {
     b.click("#btn-add-view");
     b.js(
         "for (const d of document.querySelectorAll('details')) d.open = true;
-         document.getElementById('log').textContent = 'a long log line without spaces: ' + 'x'.repeat(300);",
+         document.getElementById('log').textContent = 'a long log line without spaces: ' + 'x'.repeat(300);
+         // The results as a run leaves them, and an error shown.
+         const n = {lit: '14', dark: '2', min: '261.9', mean: '830.8', max: '2598.8', uniformity: '0.32'};
+         for (const k in n) document.getElementById('n-' + k).textContent = n[k];
+         document.getElementById('numbers').hidden = false;
+         document.getElementById('report-link').textContent = 'The report: testroom_report.md';
+         document.getElementById('e-daylight').textContent =
+           'daylight.latitude: 95 is out of range, allowed -90 to 90 degrees, south negative';",
         json!([]),
     );
     let width = b.js("return document.documentElement.clientWidth;", json!([]));
