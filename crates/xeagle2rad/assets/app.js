@@ -319,7 +319,8 @@ $("btn-add-view").addEventListener("click", () => {
   check();
 });
 $("btn-bbox").addEventListener("click", async () => {
-  const r = await api("/api/bbox");
+  const f = collect(); delete f.misc.bbox_min; delete f.misc.bbox_max;
+  const r = await api("/api/bbox", f);
   if (r.status !== 200) { showError("misc.bbox_min", r.data.error); return; }
   for (let j = 0; j < 3; j++) { $(`f-misc-bbox_min-${j}`).value = String(r.data.min[j]); $(`f-misc-bbox_max-${j}`).value = String(r.data.max[j]); }
   check();

@@ -1292,6 +1292,10 @@ impl Options {
             "spacing = {}    # sensor grid spacing, model units\n",
             num(self.grid_spacing)
         ));
+        s.push_str(&format!(
+            "bounces = {}      # ambient bounces of the report's numbers (no ambient guess is used)\n",
+            self.report_bounces
+        ));
         match &self.sensors {
             Some(p) => s.push_str(&format!("sensors = {}\n", toml_string(p))),
             None => s.push_str(
@@ -1372,6 +1376,9 @@ mod tests {
             yres: 689,
             bbox: Some(([-0.23, -0.03, 0.0], [10.0, 8.03, 4.2])),
             background: Background::SkyMap("overcast".into()),
+            report_bounces: 5,
+            grid_spacing: 0.25,
+            workplane_height: 0.7,
             ..Options::default()
         };
         o.views.push(View {

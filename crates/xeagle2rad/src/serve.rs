@@ -16,8 +16,9 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use axum::body::Bytes;
-use axum::extract::{Path as UrlPath, State};
+use axum::extract::{Path as UrlPath, Request, State};
 use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
+use axum::middleware::{self, Next};
 use axum::response::sse::{Event, KeepAlive, Sse};
 use axum::response::{IntoResponse, Response};
 use axum::routing::{get, post};
@@ -113,9 +114,10 @@ pub async fn bind(
         .route("/api/cancel", post(cancel))
         .route("/api/events", get(events))
         .route("/api/report", get(report))
-        .route("/api/bbox", get(bbox))
+        .route("/api/bbox", post(bbox))
         .route("/api/sky", post(sky_preview))
         .route("/files/{*path}", get(file))
+        .layer(middleware::from_fn_with_state(shared.clone(), host_guard))
         .with_state(shared);
     Ok(Server {
         addr,
@@ -145,6 +147,29 @@ fn asset(kind: &'static str, body: &'static str) -> Response {
 
 fn problem(status: StatusCode, message: impl Into<String>) -> Response {
     (status, axum::Json(json!({"error": message.into()}))).into_response()
+}
+
+/// DNS rebinding: a foreign name made to resolve to 127.0.0.1 would make
+/// its page same-origin with this server; only requests addressed to it
+/// by Host are answered, reads included.
+async fn host_guard(State(s): State<Arc<Shared>>, req: Request, next: Next) -> Response {
+    let host = req
+        .headers()
+        .get(header::HOST)
+        .and_then(|v| v.to_str().ok());
+    match host {
+        Some(h)
+            if s.origins
+                .iter()
+                .any(|o| o.strip_prefix("http://") == Some(h)) =>
+        {
+            next.run(req).await
+        }
+        _ => problem(
+            StatusCode::MISDIRECTED_REQUEST,
+            "this server answers only to its own address",
+        ),
+    }
 }
 
 /// A state-changing request must carry the token and our own Origin.
@@ -446,14 +471,26 @@ async fn report(State(s): State<Arc<Shared>>) -> Response {
     .into_response()
 }
 
-async fn bbox(State(s): State<Arc<Shared>>) -> Response {
-    let (o, _) = match read_options(&s.dir) {
-        Ok(x) => x,
-        Err(e) => return problem(StatusCode::UNPROCESSABLE_ENTITY, e),
+async fn bbox(State(s): State<Arc<Shared>>, headers: HeaderMap, body: Bytes) -> Response {
+    if let Err(r) = guard(&s, &headers) {
+        return r;
+    }
+    let v = match parse_body(&body) {
+        Ok(v) => v,
+        Err(r) => return r,
     };
-    // The converted model's summary if there is one, else the model read
-    // now (the thesis's "status 1" and the Min/Max XYZ buttons).
-    let info = std::fs::read_to_string(s.dir.join(".xeagle2rad/model.info")).ok();
+    // The model the form names, saved or not.
+    let o = match checked(&v) {
+        Ok(Checked::Valid(o, _)) => o,
+        Ok(Checked::Invalid(e)) => return invalid(&e),
+        Err(r) => return r,
+    };
+    // The converted model's summary if it is of this model, else the model
+    // read now (the thesis's "status 1" and the Min/Max XYZ buttons).
+    let saved = read_options(&s.dir).ok().and_then(|(saved, _)| saved.model);
+    let info = (saved == o.model)
+        .then(|| std::fs::read_to_string(s.dir.join(".xeagle2rad/model.info")).ok())
+        .flatten();
     let from_info = info.as_deref().and_then(|t| {
         let line = t.lines().find_map(|l| l.strip_prefix("bbox "))?;
         let v: Vec<f64> = line
