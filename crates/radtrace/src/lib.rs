@@ -41,8 +41,13 @@
 //! ```
 //!
 //! The same from text: [`Renderer::from_files`], or `radscene::parse_str`
-//! then [`Renderer::new`]. The `radtrace` program (feature `cli`, on by
-//! default) is [`run::trace_stream`] over standard input.
+//! then [`Renderer::new`]. A picture tool traces primary rays with
+//! [`Renderer::radiance`] (origin, direction, pixel, sample: deterministic
+//! per pixel, sample and seed) or many at once with
+//! [`Renderer::trace_batch`], which with the irradiance cache (`aa > 0`)
+//! keeps results the same for any thread count. The `radtrace` program
+//! (feature `cli`, on by default) is [`run::trace_stream`] over standard
+//! input.
 //!
 //! Code map, in the order a ray meets it:
 //! * [`run`]: what `radtrace` does: load, then stream rays in chunks over
@@ -54,7 +59,8 @@
 //! * [`geom`] and [`bvh`]: Radiance's surfaces; closest-hit and any-hit.
 //! * [`trace`]: rtrace's light transport, split as pbrt splits an
 //!   integrator: materials, direct light and shadows, ambient light,
-//!   sampling.
+//!   sampling; the irradiance cache ([`trace::cache`]) and sunlit patches
+//!   as secondary sources.
 //! * [`shading`] and [`pattern`]: patterns (brightfunc, colorpict, ...) on
 //!   the `radcal` function language, behind a two-type seam;
 //!   [`libraries`]: our own `.cal` files, compiled in.
