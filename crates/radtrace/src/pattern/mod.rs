@@ -197,7 +197,7 @@ impl Files {
         Ok(ctx)
     }
 
-    fn data(&self, name: &str) -> Result<Arc<DataArray>, String> {
+    fn data(&self, name: &str) -> Result<Arc<DataArray>, FileError> {
         let mut map = self.data.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(d) = map.get(name) {
             return Ok(d.clone());
@@ -208,16 +208,20 @@ impl Files {
                 show_path(&self.path)
             )
         })?;
-        let text = std::fs::read_to_string(&path)
-            .map_err(|e| format!("{}: cannot read data file: {e}", path.display()))?;
-        let d = Arc::new(
-            DataArray::parse(&text, &path.display().to_string()).map_err(|e| e.to_string())?,
-        );
+        let text = std::fs::read_to_string(&path).map_err(|e| FileError::Located {
+            loc: radscene::Loc {
+                file: Arc::from(path.display().to_string()),
+                line: 0,
+                col: 0,
+            },
+            message: format!("cannot read data file: {e}"),
+        })?;
+        let d = Arc::new(DataArray::parse(&text, &path.display().to_string())?);
         map.insert(name.to_string(), d.clone());
         Ok(d)
     }
 
-    fn picture(&self, name: &str) -> Result<Arc<DataArray>, String> {
+    fn picture(&self, name: &str) -> Result<Arc<DataArray>, FileError> {
         let mut map = self.pictures.lock().unwrap_or_else(|e| e.into_inner());
         if let Some(d) = map.get(name) {
             return Ok(d.clone());
@@ -228,9 +232,35 @@ impl Files {
                 show_path(&self.path)
             )
         })?;
-        let d = Arc::new(radcal::picture::read_picture(&path).map_err(|e| e.to_string())?);
+        let d = Arc::new(radcal::picture::read_picture(&path)?);
         map.insert(name.to_string(), d.clone());
         Ok(d)
+    }
+}
+
+/// A data file or picture that could not be had: not found (no place to
+/// point at but the primitive), or wrong at a place in the file.
+enum FileError {
+    Unlocated(String),
+    Located { loc: radscene::Loc, message: String },
+}
+
+impl From<String> for FileError {
+    fn from(m: String) -> Self {
+        FileError::Unlocated(m)
+    }
+}
+
+impl From<radcal::data::DataError> for FileError {
+    fn from(e: radcal::data::DataError) -> Self {
+        FileError::Located {
+            loc: radscene::Loc {
+                file: Arc::from(e.file.as_str()),
+                line: e.line,
+                col: e.col,
+            },
+            message: e.message,
+        }
     }
 }
 
@@ -540,6 +570,15 @@ pub fn build(prim: &radscene::Primitive, files: &Files) -> Result<Box<dyn Patter
         loc: prim.loc.clone(),
         message: format!("{what}: {m}"),
     };
+    // A file's own place when it has one (as for function files), else
+    // the primitive's.
+    let ferr = |e: FileError| match e {
+        FileError::Unlocated(m) => err(m),
+        FileError::Located { loc, message } => PatternError {
+            loc,
+            message: format!("{message} (in {what})"),
+        },
+    };
     let Some((need, roles)) = min_sargs(&prim.ptype) else {
         return Err(err(if is_pattern_type(&prim.ptype) {
             "this pattern type is not supported by the renderer yet".to_string()
@@ -575,7 +614,7 @@ pub fn build(prim: &radscene::Primitive, files: &Files) -> Result<Box<dyn Patter
         "colorfunc" => (Pre::Colour, 3, vec![0, 1, 2], vec![]),
         "texfunc" => (Pre::Texture, 3, vec![0, 1, 2], vec![]),
         "brightdata" => {
-            let d = files.data(&sa[1]).map_err(err)?;
+            let d = files.data(&sa[1]).map_err(ferr)?;
             let nd = d.nd();
             if sa.len() < 3 + nd {
                 return Err(err(format!("'{}' has {nd} dimensions: expected {nd} coordinate expressions after the function file, found {}", sa[1], sa.len() - 3)));
@@ -583,17 +622,17 @@ pub fn build(prim: &radscene::Primitive, files: &Files) -> Result<Box<dyn Patter
             (Pre::BrightData(d), 2, (3..3 + nd).collect(), vec![0])
         }
         "colordata" | "texdata" => {
-            let d0 = files.data(&sa[3]).map_err(err)?;
+            let d0 = files.data(&sa[3]).map_err(ferr)?;
             let nd = d0.nd();
             let d1 = if sa[4] == sa[3] {
                 d0.clone()
             } else {
-                files.data(&sa[4]).map_err(err)?
+                files.data(&sa[4]).map_err(ferr)?
             };
             let d2 = if sa[5] == sa[3] {
                 d0.clone()
             } else {
-                files.data(&sa[5]).map_err(err)?
+                files.data(&sa[5]).map_err(ferr)?
             };
             for (d, n) in [(&d1, &sa[4]), (&d2, &sa[5])] {
                 if d.nd() != nd {
@@ -615,7 +654,7 @@ pub fn build(prim: &radscene::Primitive, files: &Files) -> Result<Box<dyn Patter
             (pre, 6, (7..7 + nd).collect(), vec![0, 1, 2])
         }
         "colorpict" => {
-            let p = files.picture(&sa[3]).map_err(err)?;
+            let p = files.picture(&sa[3]).map_err(ferr)?;
             (Pre::Picture(p), 4, vec![5, 6], vec![0, 1, 2])
         }
         _ => return Err(err("not a pattern type".to_string())),

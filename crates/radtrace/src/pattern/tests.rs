@@ -453,7 +453,7 @@ fn input_errors_are_located() {
         ("void colorpict pic\n7 red green blue missing.hdr . Px Py\n0\n0\n", format!("scene.rad:1:1: colorpict 'pic': cannot find picture file 'missing.hdr' along the library path '{}'", dir.path().display())),
         ("void brightfunc f\n2 b nofile.cal\n0\n0\n", format!("scene.rad:1:1: cannot find function file 'nofile.cal' along the library path '{}' (in brightfunc 'f')", dir.path().display())),
         ("void brightfunc one\n1 b\n0\n0\n", "scene.rad:1:1: brightfunc 'one': expected at least 2 string arguments (a brightness variable and a function file), found 1".to_string()),
-        ("void brightdata d\n4 noop bad.dat . Px\n0\n0\n", format!("scene.rad:1:1: brightdata 'd': {}/bad.dat:4:1: unexpected end of file, expected data value 3 of 3", dir.path().display())),
+        ("void brightdata d\n4 noop bad.dat . Px\n0\n0\n", format!("{}/bad.dat:4:1: unexpected end of file, expected data value 3 of 3 (in brightdata 'd')", dir.path().display())),
         ("void brightfunc x\n4 Px . -t 1\n0\n0\n", "scene.rad:1:1: brightfunc 'x': bad transform: expected 3 numbers after '-t', found the end of the arguments".to_string()),
         ("void brighttext t\n2 font text\n0\n0\n", "scene.rad:1:1: brighttext 't': this pattern type is not supported by the renderer yet".to_string()),
         ("void brightfunc e\n2 Px+ .\n0\n0\n", "scene.rad:1:1: in expression 'Px+': expected a number, name or '(', found end of input (in brightfunc 'e')".to_string()),
