@@ -76,13 +76,23 @@ fn furnace_box_gives_the_analytic_irradiance() {
     assert!(rms < 0.03, "RMS {:.2} %", 100.0 * rms);
 }
 
+/// Fewer divisions than the furnace test: determinism does not need
+/// accuracy, and four runs in a debug build should stay quick.
+fn small() -> Options {
+    Options {
+        ad: 64,
+        as_: 16,
+        ..furnace(0.2)
+    }
+}
+
 #[test]
 fn the_cache_gives_the_same_output_for_any_thread_count_and_run() {
     let dir = tempfile::tempdir().unwrap();
-    let a = irradiance(dir.path(), furnace(0.1), 1);
-    let b = irradiance(dir.path(), furnace(0.1), 2);
-    let c = irradiance(dir.path(), furnace(0.1), 3);
-    let d = irradiance(dir.path(), furnace(0.1), 2);
+    let a = irradiance(dir.path(), small(), 1);
+    let b = irradiance(dir.path(), small(), 2);
+    let c = irradiance(dir.path(), small(), 3);
+    let d = irradiance(dir.path(), small(), 2);
     assert_eq!(a, b);
     assert_eq!(a, c);
     assert_eq!(b, d);
@@ -94,7 +104,7 @@ fn batches_through_the_library_are_deterministic_and_fill_the_cache() {
     use radtrace::renderer::Query;
     let prims = radscene::parse_str(BOX, "box.rad").unwrap();
     let run = || {
-        let r = radtrace::Renderer::new(&prims, furnace(0.1)).unwrap();
+        let r = radtrace::Renderer::new(&prims, small()).unwrap();
         let q = |i: u64, x: f64| Query {
             irradiance: true,
             org: DVec3::new(x, 2.0, 0.85),
