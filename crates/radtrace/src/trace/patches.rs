@@ -15,6 +15,11 @@ use crate::scene::SunPatch;
 
 /// Explicit samples per patch (a 2 x 2 stratification).
 const PATCH_SAMPLES: usize = 2;
+/// At most this many patches (the ones carrying the most sun) are kept:
+/// a triangulated floor would otherwise give one per triangle the beam
+/// touches, and every hemisphere samples every patch. Any subset is
+/// still exact; the rest is found by the hemispheres as before.
+const MAX_PATCHES: usize = 16;
 
 impl Tracer<'_> {
     /// The patches: for each sampled distant source and each window, the
@@ -62,6 +67,14 @@ impl Tracer<'_> {
                     }
                 }
             }
+        }
+        if out.len() > MAX_PATCHES {
+            let flux = |p: &SunPatch| {
+                p.poly.area * p.poly.normal.dot(self.scene.distant[p.distant].dir).abs()
+            };
+            // Stable: equal fluxes keep their (deterministic) order.
+            out.sort_by(|a, b| flux(b).total_cmp(&flux(a)));
+            out.truncate(MAX_PATCHES);
         }
         out
     }
