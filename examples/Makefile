@@ -89,7 +89,7 @@ $(OUT)/%/sensors.pts: $(OUT)/%/$$*.mog
 	      printf "%.6g %.6g %.6g 0 0 1\n", x, y, $$3 + h }' > $@
 
 $(OUT)/%/illuminance.txt: $(OUT)/%/scene.rad $(OUT)/%/sky.rad $(OUT)/%/sensors.pts
-	$(BIN)/radtrace --lux $(RENDER) $(OUT)/$*/scene.rad $(OUT)/$*/sky.rad < $(OUT)/$*/sensors.pts \
+	$(BIN)/radtrace -h --lux $(RENDER) $(OUT)/$*/scene.rad $(OUT)/$*/sky.rad < $(OUT)/$*/sensors.pts \
 	| paste -d ' ' $(OUT)/$*/sensors.pts - | awk '{ print $$1, $$2, $$3, $$7 }' > $@
 
 # Sensors that see no light at all stand inside furniture or walls (a grid

@@ -35,7 +35,9 @@ fn tree_illuminance_matches_rtrace() {
     let sensors = "3 3 0.01 0 0 1\n-3 2 0.01 0 0 1\n0 -4 0.01 0 0 1\n4 -1 0.01 0 0 1\n\
                    -1.2 -1.3 0.01 0 0 1\n-1.0 -1.5 0.01 0 0 1\n";
     let (code, ours, err) = shell(
-        &format!("printf '{sensors}' | radtrace --lux -ab 1 -ad 2048 --seed 7 scene.rad sky.rad"),
+        &format!(
+            "printf '{sensors}' | radtrace -h --lux -ab 1 -ad 2048 --seed 7 scene.rad sky.rad"
+        ),
         dir.path(),
     );
     assert_eq!(code, 0, "radtrace: {err}");
@@ -133,7 +135,7 @@ fn genrad_skies_render_with_no_raypath_set() {
     );
     std::fs::write(dir.path().join("sky.rad"), &sky.stdout).unwrap();
     let mut rt = Command::new(program("radtrace"));
-    rt.args(["--lux", "-ab", "1", "-ad", "256", "sky.rad"])
+    rt.args(["-h", "--lux", "-ab", "1", "-ad", "256", "sky.rad"])
         .current_dir(dir.path())
         .env_remove("RAYPATH")
         .stdout(Stdio::piped())

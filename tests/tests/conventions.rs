@@ -5,7 +5,7 @@
 use integration::program;
 use std::process::Command;
 
-const PROGRAMS: [&str; 12] = [
+const PROGRAMS: &[&str] = &[
     "eagle2mog",
     "obj2mog",
     "gltf2mog",
@@ -18,6 +18,11 @@ const PROGRAMS: [&str; 12] = [
     "mog2rad",
     "genrad",
     "radtrace",
+    "radlib",
+    "ies2lum",
+    "radfalse",
+    "isolux",
+    "xeagle2rad",
 ];
 
 #[test]
@@ -35,10 +40,7 @@ fn every_program_answers_version() {
 
 #[test]
 fn usage_errors_start_with_the_program_name() {
-    // radtrace parses its rtrace-style options with clap directly (the
-    // render crate's binary; cliutil::parse_args_from gives it the prefix),
-    // so it is left out here until it does.
-    for p in PROGRAMS.iter().filter(|p| **p != "radtrace") {
+    for p in PROGRAMS {
         let out = Command::new(program(p))
             .arg("--no-such-option")
             .output()

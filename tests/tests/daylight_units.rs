@@ -60,7 +60,7 @@ const SENSOR: &[u8] = b"0 0 0 0 0 1\n";
 fn radtrace(dir: &std::path::Path) -> f64 {
     let mut cmd = Command::new(program("radtrace"));
     cmd.args([
-        "--lux", "-ab", "1", "-ad", "4096", "-lw", "1e-9", "--seed", "3", "sky.rad",
+        "-h", "--lux", "-ab", "1", "-ad", "4096", "-lw", "1e-9", "--seed", "3", "sky.rad",
     ])
     .current_dir(dir)
     .env(

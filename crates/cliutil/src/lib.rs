@@ -475,6 +475,11 @@ const PROGRAMS: &[&str] = &[
     "mog2rad",
     "genrad",
     "radtrace",
+    "radlib",
+    "ies2lum",
+    "radfalse",
+    "isolux",
+    "xeagle2rad",
 ];
 
 #[cfg(test)]

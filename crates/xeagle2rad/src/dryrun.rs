@@ -98,7 +98,7 @@ pub fn pipeline(
     }
     if mode != Mode::Convert {
         s.push_str(&format!(
-            "radtrace --lux {render_opts} {n}_materials.rad {n}_geometry.rad {n}_sky.rad < sensors.pts > {n}_illuminance.txt\n",
+            "radtrace -h --lux {render_opts} {n}_materials.rad {n}_geometry.rad {n}_sky.rad < sensors.pts > {n}_illuminance.txt\n",
             n = q(&name)
         ));
     }
@@ -136,7 +136,7 @@ mod tests {
             "mogpunch tree.mog | mogtri | mogshare | mog2rad",
             "cat 'my mats.rad'",
             "genrad 3 4 11:00",
-            "radtrace --lux -ab 0",
+            "radtrace -h --lux -ab 0",
         ] {
             assert!(p.contains(w), "{w} missing in\n{p}");
         }

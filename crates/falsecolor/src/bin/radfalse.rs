@@ -112,7 +112,8 @@ fn main() -> std::process::ExitCode {
             }
         };
     }
-    let args = Args::parse_from(std::iter::once(OsString::from("radfalse")).chain(rewrite(rest)));
+    let args: Args =
+        cliutil::parse_args_from(std::iter::once(OsString::from("radfalse")).chain(rewrite(rest)));
     cliutil::run("radfalse", || run(&args))
 }
 
