@@ -1,59 +1,155 @@
 //! gltf2mog: glTF 2.0 (`.gltf` with embedded or external buffers, `.glb`) to
 //! MOG.
 //!
-//! The `gltf` crate parses and validates the document; this crate walks the
-//! scene's node hierarchy itself (so it can refuse a node cycle, which the
-//! crate's validation does not catch, instead of recursing forever), composes
-//! the matrix and TRS transforms in f64, turns glTF's Y-up into MOG's Z-up
-//! (a quarter turn about +X: glTF (x, y, z) is MOG (x, -z, y)) and writes each
-//! triangle primitive as a shared-vertex mesh. Strips and fans become
-//! triangles; points and lines have no surface and are counted. Cameras
-//! become `# view` comment lines holding Radiance view options, since MOG has
-//! no view record and comments travel down every MOG pipeline.
+//! The file is read in three steps, each of which can only fail with a
+//! located error, never a panic. [`data::glb`] splits a GLB container (and
+//! says "bad magic" when a `.glb` is none); serde_json parses the JSON (a
+//! syntax error at `file:line:col`); [`doc::check`] checks every index,
+//! componentType, stride and byte range the conversion will trust and names
+//! a failure by its JSON path (`meshes[0].primitives[0].attributes.POSITION`).
+//! Only then are the buffers the scene reads loaded (an unused buffer with a
+//! broken URI is a warning) and the accessors read, by our own reader: an
+//! accessor without `bufferView` is all zeros, with any sparse values laid
+//! over it.
 //!
-//! Everything is checked and converted before the first record is written:
-//! a broken file writes nothing.
+//! The conversion walks the scene's node hierarchy (refusing a cycle and a
+//! tree deeper than [`MAX_NODE_DEPTH`]), composes the matrix and TRS
+//! transforms in f64, turns glTF's Y-up into MOG's Z-up (a quarter turn
+//! about +X: glTF (x, y, z) is MOG (x, -z, y)) and writes each triangle
+//! primitive as a shared-vertex mesh. Strips and fans become triangles;
+//! points and lines have no surface and are counted; zero-area triangles are
+//! counted in one warning (mog2rad drops them). Cameras become `# view`
+//! comment lines holding Radiance view options, since MOG has no view record
+//! and comments travel down every MOG pipeline.
+//!
+//! Everything is checked and converted before the first record goes to the
+//! sink: a broken file writes nothing. glTF has no lines, so every record's
+//! [`mog::Loc`] is the file with line and column 0.
+//!
+//! ```
+//! use mog::{Located, Record};
+//!
+//! // One triangle; its buffer is a data URI holding three VEC3 floats.
+//! let b64 = "AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA";
+//! let gltf = format!(r#"{{"asset":{{"version":"2.0"}},
+//!   "buffers":[{{"byteLength":36,"uri":"data:application/octet-stream;base64,{b64}"}}],
+//!   "bufferViews":[{{"buffer":0,"byteLength":36}}],
+//!   "accessors":[{{"bufferView":0,"componentType":5126,"count":3,"type":"VEC3"}}],
+//!   "meshes":[{{"primitives":[{{"attributes":{{"POSITION":0}}}}]}}],
+//!   "nodes":[{{"mesh":0}}]}}"#);
+//! let mut recs: Vec<Located> = Vec::new();
+//! let report = gltf2mog::import(gltf.as_bytes(), "tri.gltf", &gltf2mog::Options::default(), &mut recs)?;
+//! assert!(report.warnings.is_empty());
+//! assert!(recs.iter().any(|r| matches!(&r.record, Record::Face(f) if f.indices == [0, 1, 2])));
+//!
+//! // A broken index is one located error, never a panic.
+//! let bad = gltf.replace(r#""POSITION":0"#, r#""POSITION":7"#);
+//! let e = gltf2mog::import(bad.as_bytes(), "tri.gltf", &Default::default(), &mut Vec::new()).unwrap_err();
+//! assert_eq!(e.to_string(), "tri.gltf: meshes[0].primitives[0].attributes.POSITION: accessor 7 does not exist: the file has 1 accessor");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
+#![warn(missing_docs)]
+
+mod data;
+mod doc;
+
+pub use doc::{Mode, MAX_UNBACKED_COUNT};
+
+use doc::{Doc, Projection, Transform};
 use glam::{DMat3, DMat4, DQuat, DVec3};
-use gltf::mesh::Mode;
-use mog::{Face, MatInfo, Record, Vertices};
-use obj2mog::matmap::{MaterialMap, Resolver};
+pub use mog::import::{MaterialMap, Report, Resolver, Sink, Warning};
+use mog::{Face, Loc, Located, MatInfo, Record, Vertices};
 use std::fmt;
-use std::path::Path;
+use std::io;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 /// Code of primitives with no material (glTF's default material).
 pub const NO_MATERIAL: &str = "default";
 
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Error {
-    pub message: String,
+/// Deepest node hierarchy accepted. The walk recurses once per level (and
+/// names each object by its path), so a hostile file nesting 100 000 nodes
+/// would overflow the stack; real scenes nest tens of levels.
+pub const MAX_NODE_DEPTH: usize = 1000;
+
+/// Why a file cannot be converted; every variant says where.
+#[derive(Debug)]
+pub enum Error {
+    /// The file (or an external buffer) could not be read.
+    Io {
+        /// The file named in the message.
+        file: String,
+        /// What failed.
+        message: String,
+    },
+    /// The JSON text is malformed at `loc`.
+    Syntax {
+        /// Line and column of the JSON syntax error.
+        loc: Loc,
+        /// What is wrong.
+        message: String,
+    },
+    /// The whole file is wrong: no GLB, a truncated container.
+    File {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// The document breaks a rule of glTF at a JSON path.
+    Invalid {
+        /// The file.
+        file: String,
+        /// The JSON path, e.g. `meshes[0].primitives[0].attributes.POSITION`.
+        path: String,
+        /// What is wrong, and what was expected.
+        message: String,
+    },
+    /// The record sink refused a record (the output went away).
+    Sink(io::Error),
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(&self.message)
+        match self {
+            Error::Io { file, message } | Error::File { file, message } => {
+                write!(f, "{file}: {message}")
+            }
+            Error::Syntax { loc, message } => write!(f, "{loc}: {message}"),
+            Error::Invalid {
+                file,
+                path,
+                message,
+            } => write!(f, "{file}: {path}: {message}"),
+            Error::Sink(e) => write!(f, "cannot write: {e}"),
+        }
     }
 }
 
 impl std::error::Error for Error {}
 
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Warning {
-    pub kind: &'static str,
-    pub message: String,
-}
-
+/// How to convert.
 #[derive(Debug, Clone, Default)]
 pub struct Options {
+    /// Source material names to codes (`--map`).
     pub map: MaterialMap,
     /// Keep each mesh once as a MOG `define` and place it with `instance`
     /// records, instead of writing it transformed at every node using it.
     pub keep_instances: bool,
+    /// Where relative buffer URIs are looked up; `None`: only embedded
+    /// buffers can be read (standard input).
+    pub base_dir: Option<PathBuf>,
 }
 
+/// A whole conversion in memory, records without their locations (the
+/// shape the tests and simple callers want; [`import`] streams into a sink).
 pub struct Conversion {
+    /// Every record, header first.
     pub records: Vec<Record>,
+    /// Source material names and their codes.
     pub resolver: Resolver,
+    /// Counted warnings.
     pub warnings: Vec<Warning>,
 }
 
@@ -78,79 +174,136 @@ pub fn y_up_to_z_up() -> DMat4 {
     ])
 }
 
-/// Reads `path` (`.gltf` or `.glb`); external buffers are found beside it.
-pub fn convert_path(path: &Path, opts: &Options) -> Result<Conversion, Error> {
+/// Reads `path` (`.gltf` or `.glb`) and sends its records to `sink`;
+/// external buffers are found beside it (or in `opts.base_dir` if given).
+pub fn import_path(path: &Path, opts: &Options, sink: &mut dyn Sink) -> Result<Report, Error> {
     let name = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| Error {
-        message: format!("{name}: cannot read: {e}"),
+    let bytes = std::fs::read(path).map_err(|e| Error::Io {
+        file: name.clone(),
+        message: format!("cannot read: {e}"),
     })?;
-    convert_bytes(&bytes, &name, path.parent(), opts)
+    let mut o = opts.clone();
+    if o.base_dir.is_none() {
+        o.base_dir = Some(match path.parent() {
+            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+            _ => PathBuf::from("."),
+        });
+    }
+    import(&bytes, &name, &o, sink)
 }
 
-/// Deepest node hierarchy accepted. The walk recurses once per level (and
-/// names each object by its path), so a hostile file nesting 100 000 nodes
-/// would overflow the stack; real scenes nest tens of levels.
-pub const MAX_NODE_DEPTH: usize = 1000;
+/// Converts a file's bytes (`.gltf` JSON or `.glb`) and sends the records to
+/// `sink`; `file_name` names it in messages and locations.
+pub fn import(
+    bytes: &[u8],
+    file_name: &str,
+    opts: &Options,
+    sink: &mut dyn Sink,
+) -> Result<Report, Error> {
+    let (records, report) = convert_all(bytes, file_name, opts)?;
+    let loc = Loc::new(Arc::<str>::from(file_name), 0, 0);
+    for record in records {
+        sink.record(Located {
+            loc: loc.clone(),
+            record,
+        })
+        .map_err(Error::Sink)?;
+    }
+    Ok(report)
+}
 
-/// Converts a file's bytes; `base` is where relative buffer URIs are looked up
-/// (`None`: only embedded buffers are allowed).
+/// [`import_path`] into memory.
+pub fn convert_path(path: &Path, opts: &Options) -> Result<Conversion, Error> {
+    let mut recs: Vec<Located> = Vec::new();
+    let r = import_path(path, opts, &mut recs)?;
+    Ok(Conversion {
+        records: recs.into_iter().map(|l| l.record).collect(),
+        resolver: r.materials,
+        warnings: r.warnings,
+    })
+}
+
+/// [`import`] into memory; `base` is where relative buffer URIs are looked
+/// up (`None`: only embedded buffers are allowed).
 pub fn convert_bytes(
     bytes: &[u8],
     name: &str,
     base: Option<&Path>,
     opts: &Options,
 ) -> Result<Conversion, Error> {
-    let err = |m: String| Error {
-        message: format!("{name}: {m}"),
-    };
-    let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| err(describe(&e, bytes)))?;
-    let doc = &gltf.document;
-    let base = base.map(|b| {
-        if b.as_os_str().is_empty() {
-            Path::new(".")
+    let mut o = opts.clone();
+    if let Some(b) = base {
+        o.base_dir = Some(if b.as_os_str().is_empty() {
+            PathBuf::from(".")
         } else {
-            b
-        }
-    });
-    let buffers = match base {
-        Some(b) => gltf::import_buffers(doc, Some(b), gltf.blob.clone()),
-        None => {
-            if let Some(buf) = doc.buffers().find(|b| matches!(b.source(), gltf::buffer::Source::Uri(u) if !u.starts_with("data:"))) {
-                return Err(err(format!("buffer {} refers to the file '{}', which cannot be found from standard input; give the file name instead", buf.index(), uri_of(&buf))));
-            }
-            gltf::import_buffers(doc, None, gltf.blob.clone())
-        }
+            b.to_path_buf()
+        });
     }
-    .map_err(|e| err(buffer_error(doc, &e)))?;
+    let (records, r) = convert_all(bytes, name, &o)?;
+    Ok(Conversion {
+        records,
+        resolver: r.materials,
+        warnings: r.warnings,
+    })
+}
+
+const GLB_MAGIC: &[u8; 4] = b"glTF";
+
+fn convert_all(bytes: &[u8], name: &str, opts: &Options) -> Result<(Vec<Record>, Report), Error> {
+    let file_err = |message: String| Error::File {
+        file: name.to_string(),
+        message,
+    };
+    let (json, bin) = if bytes.starts_with(GLB_MAGIC) {
+        let g = data::glb(bytes).map_err(file_err)?;
+        (g.json, g.bin)
+    } else {
+        let text = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+        let first = text.iter().find(|b| !b.is_ascii_whitespace());
+        let binary = bytes
+            .iter()
+            .take(4)
+            .any(|&b| b == 0 || (b < 0x20 && !b.is_ascii_whitespace()));
+        let says_glb = name.to_ascii_lowercase().ends_with(".glb");
+        if first != Some(&b'{') && (binary || says_glb) {
+            let shown: Vec<String> = bytes.iter().take(4).map(|b| format!("{b:02x}")).collect();
+            return Err(file_err(format!(
+                "not a GLB file: bad magic {}; expected 67 6c 54 46 ('glTF')",
+                shown.join(" ")
+            )));
+        }
+        (text, None)
+    };
+    let value: serde_json::Value = serde_json::from_slice(json).map_err(|e| Error::Syntax {
+        loc: Loc::new(name, e.line() as u32, e.column() as u32),
+        message: format!("not valid glTF JSON: {}", strip_position(&e.to_string())),
+    })?;
+    let doc = doc::check(&value, bin.map(|b| b.len() as u64)).map_err(|i| Error::Invalid {
+        file: name.to_string(),
+        path: i.path.0,
+        message: i.message,
+    })?;
+    drop(value);
     let mut c = Converter {
         name,
-        buffers: &buffers,
+        doc: &doc,
+        bin,
+        base: opts.base_dir.as_deref(),
+        bufs: (0..doc.buffers.len()).map(|_| None).collect(),
         resolver: Resolver::new(opts.map.clone()),
         out: Vec::new(),
         header: vec![Record::Units(mog::Units::Metre), Record::Up(mog::UpAxis::Z)],
         warnings: Vec::new(),
         skipped: Default::default(),
+        zero_area: 0,
         infos: Vec::new(),
         defined: Vec::new(),
         keep: opts.keep_instances,
     };
-    let roots: Vec<gltf::Node> = match doc.default_scene().or_else(|| doc.scenes().next()) {
-        Some(s) => s.nodes().collect(),
-        None => {
-            // No scene: every node that is nobody's child is a root.
-            let mut child = vec![false; doc.nodes().len()];
-            for n in doc.nodes() {
-                for ch in n.children() {
-                    child[ch.index()] = true;
-                }
-            }
-            doc.nodes().filter(|n| !child[n.index()]).collect()
-        }
-    };
-    let mut visited = vec![false; doc.nodes().len()];
+    let mut visited = vec![false; doc.nodes.len()];
     let mut stack = Vec::new();
-    for n in roots {
-        c.node(&n, &y_up_to_z_up(), "", &mut stack, &mut visited)?;
+    for &n in &doc.roots {
+        c.node(n, &y_up_to_z_up(), "", &mut stack, &mut visited)?;
     }
     let total: usize = c.skipped.iter().map(|(_, n)| n).sum();
     if total > 0 {
@@ -163,89 +316,57 @@ pub fn convert_bytes(
             ),
         });
     }
+    if c.zero_area > 0 {
+        c.warnings.push(Warning {
+            kind: "zero-area",
+            message: format!(
+                "{name}: {} triangle(s) have zero area; they are written, and mog2rad drops them",
+                c.zero_area
+            ),
+        });
+    }
+    for (i, b) in doc.buffers.iter().enumerate() {
+        if c.bufs[i].is_some() {
+            continue;
+        }
+        if let Some(uri) = b.uri.as_deref().filter(|u| u.starts_with("data:")) {
+            if let Err(why) = data::data_uri(uri) {
+                c.warnings.push(Warning {
+                    kind: "unused-buffer",
+                    message: format!("{name}: buffers[{i}]: {why}; no accessor the scene reads uses it, so it is ignored"),
+                });
+            }
+        }
+    }
     let mut records = c.header;
     records.extend(c.infos);
     records.append(&mut c.defined);
     records.append(&mut c.out);
-    Ok(Conversion {
+    Ok((
         records,
-        resolver: c.resolver,
-        warnings: c.warnings,
-    })
+        Report {
+            warnings: c.warnings,
+            materials: c.resolver,
+        },
+    ))
 }
 
-fn uri_of(b: &gltf::Buffer) -> String {
-    match b.source() {
-        gltf::buffer::Source::Uri(u) => u.to_string(),
-        gltf::buffer::Source::Bin => "<glb binary chunk>".to_string(),
-    }
-}
-
-fn describe(e: &gltf::Error, bytes: &[u8]) -> String {
-    match e {
-        gltf::Error::Binary(b) => format!(
-            "not a valid .glb ({b}); the file may be truncated ({} bytes)",
-            bytes.len()
-        ),
-        gltf::Error::Deserialize(d) => format!("not valid glTF JSON: {d}"),
-        gltf::Error::Validation(v) => {
-            let list: Vec<String> = v
-                .iter()
-                .take(5)
-                .map(|(path, why)| format!("{}: {why}", path.as_str()))
-                .collect();
-            format!(
-                "invalid glTF: {}{}",
-                list.join("; "),
-                if v.len() > 5 {
-                    format!("; and {} more", v.len() - 5)
-                } else {
-                    String::new()
-                }
-            )
-        }
-        other => other.to_string(),
-    }
-}
-
-fn buffer_error(doc: &gltf::Document, e: &gltf::Error) -> String {
-    match e {
-        gltf::Error::BufferLength {
-            buffer,
-            expected,
-            actual,
-        } => {
-            format!("buffer {buffer} holds {actual} bytes but declares {expected}; the file or its buffer is truncated")
-        }
-        gltf::Error::Io(io) => {
-            let files: Vec<String> = doc
-                .buffers()
-                .filter_map(|b| match b.source() {
-                    gltf::buffer::Source::Uri(u) if !u.starts_with("data:") => {
-                        Some(format!("buffer {} '{u}'", b.index()))
-                    }
-                    _ => None,
-                })
-                .collect();
-            format!(
-                "cannot load {}: {io}",
-                if files.is_empty() {
-                    "a buffer".to_string()
-                } else {
-                    files.join(", ")
-                }
-            )
-        }
-        gltf::Error::MissingBlob => {
-            "the document uses the .glb binary chunk, but there is none".to_string()
-        }
-        other => format!("cannot load buffers: {other}"),
+/// serde_json's message without its " at line L column C" (the location is
+/// said in front, as everywhere).
+fn strip_position(m: &str) -> String {
+    match m.rfind(" at line ") {
+        Some(i) => m[..i].to_string(),
+        None => m.to_string(),
     }
 }
 
 struct Converter<'a> {
     name: &'a str,
-    buffers: &'a [gltf::buffer::Data],
+    doc: &'a Doc,
+    bin: Option<&'a [u8]>,
+    base: Option<&'a Path>,
+    /// Loaded buffers, by index; `None` until first read.
+    bufs: Vec<Option<Vec<u8>>>,
     resolver: Resolver,
     header: Vec<Record>,
     infos: Vec<Record>,
@@ -254,27 +375,24 @@ struct Converter<'a> {
     out: Vec<Record>,
     warnings: Vec<Warning>,
     skipped: Vec<(&'static str, usize)>,
+    zero_area: usize,
     keep: bool,
 }
 
-fn local_matrix(n: &gltf::Node) -> DMat4 {
-    match n.transform() {
-        gltf::scene::Transform::Matrix { matrix } => {
-            let c: Vec<f64> = matrix.iter().flatten().map(|&x| widen(x)).collect();
+fn local_matrix(n: &doc::Node) -> DMat4 {
+    match &n.transform {
+        Transform::Matrix(matrix) => {
+            let c: Vec<f64> = matrix.iter().map(|&x| widen(x)).collect();
             DMat4::from_cols_slice(&c)
         }
-        gltf::scene::Transform::Decomposed {
-            translation: t,
-            rotation: r,
-            scale: s,
-        } => {
+        Transform::Trs { t, r, s } => {
             let q = DQuat::from_xyzw(widen(r[0]), widen(r[1]), widen(r[2]), widen(r[3]));
-            let q = if q.length_squared() > 0.0 {
+            let q = if q.length_squared() > 0.0 && q.is_finite() {
                 q.normalize()
             } else {
                 DQuat::IDENTITY
             };
-            DMat4::from_scale_rotation_translation(widen3(s), q, widen3(t))
+            DMat4::from_scale_rotation_translation(widen3(*s), q, widen3(*t))
         }
     }
 }
@@ -284,48 +402,135 @@ fn finite_matrix(m: &DMat4) -> bool {
 }
 
 impl<'a> Converter<'a> {
-    fn err(&self, m: String) -> Error {
-        Error {
-            message: format!("{}: {m}", self.name),
+    fn invalid(&self, path: String, message: String) -> Error {
+        Error::Invalid {
+            file: self.name.to_string(),
+            path,
+            message,
         }
+    }
+
+    /// Loads buffer `i` if not yet loaded, checking it holds its byteLength.
+    fn load(&mut self, i: usize) -> Result<(), Error> {
+        if self.bufs[i].is_some() {
+            return Ok(());
+        }
+        let b = &self.doc.buffers[i];
+        let path = format!("buffers[{i}]");
+        let bytes = match b.uri.as_deref() {
+            None => self.bin.unwrap_or(&[]).to_vec(),
+            Some(u) if u.starts_with("data:") => data::data_uri(u)
+                .map_err(|why| self.invalid(path.clone(), format!("uri: {why}")))?,
+            Some(u) => {
+                let Some(base) = self.base else {
+                    return Err(Error::File {
+                        file: self.name.to_string(),
+                        message: format!("buffer {i} refers to the file '{u}', which cannot be found from standard input; give the file name instead"),
+                    });
+                };
+                let f = base.join(data::percent_decode(u));
+                // Read no more than the buffer declares (plus one byte to
+                // notice nothing): a 4 GB byteLength needs a 4 GB file.
+                let mut out = Vec::new();
+                let file = std::fs::File::open(&f).map_err(|e| Error::Io {
+                    file: self.name.to_string(),
+                    message: format!("cannot load buffer {i} '{u}': {e}"),
+                })?;
+                use std::io::Read;
+                file.take(b.byte_length)
+                    .read_to_end(&mut out)
+                    .map_err(|e| Error::Io {
+                        file: self.name.to_string(),
+                        message: format!("cannot load buffer {i} '{u}': {e}"),
+                    })?;
+                out
+            }
+        };
+        if (bytes.len() as u64) < b.byte_length {
+            return Err(self.invalid(
+                format!("{path}.byteLength"),
+                format!(
+                    "buffer {i} holds {} bytes but declares {}; the file or its buffer is truncated",
+                    bytes.len(),
+                    b.byte_length
+                ),
+            ));
+        }
+        self.bufs[i] = Some(bytes);
+        Ok(())
+    }
+
+    /// Accessor `i` read as f64 components, its buffers loaded first.
+    fn read(&mut self, i: usize, path: &str) -> Result<Vec<f64>, Error> {
+        let a = &self.doc.accessors[i];
+        for b in data::buffers_of(self.doc, a) {
+            self.load(b)?;
+        }
+        let r = data::Reader {
+            doc: self.doc,
+            bufs: &self.bufs,
+        };
+        if let Some(bad) = r.bad_sparse_index(a) {
+            return Err(self.invalid(
+                format!("accessors[{i}].sparse.indices"),
+                format!(
+                    "sparse index {bad} is past the accessor's count {} (read as {path})",
+                    a.count
+                ),
+            ));
+        }
+        Ok(r.read(a))
     }
 
     fn node(
         &mut self,
-        n: &gltf::Node,
+        i: usize,
         parent: &DMat4,
         path: &str,
         stack: &mut Vec<usize>,
         visited: &mut [bool],
     ) -> Result<(), Error> {
-        let i = n.index();
         if let Some(pos) = stack.iter().position(|&s| s == i) {
             let cycle: Vec<String> = stack[pos..]
                 .iter()
                 .chain(std::iter::once(&i))
                 .map(|k| k.to_string())
                 .collect();
-            return Err(self.err(format!(
-                "node cycle: nodes {} form a loop; expected a tree",
-                cycle.join(" -> ")
-            )));
+            return Err(self.invalid(
+                format!("nodes[{}].children", stack[stack.len() - 1]),
+                format!(
+                    "node cycle: nodes {} form a loop; expected a tree",
+                    cycle.join(" -> ")
+                ),
+            ));
         }
         if visited[i] {
-            return Err(self.err(format!("node {i} is reached twice (it has two parents or is listed twice); glTF nodes form disjoint trees")));
+            return Err(self.invalid(
+                format!("nodes[{i}]"),
+                format!("node {i} is reached twice (it has two parents or is listed twice); glTF nodes form disjoint trees"),
+            ));
         }
         if stack.len() >= MAX_NODE_DEPTH {
-            return Err(self.err(format!(
-                "node {i} is nested {} deep, more than the limit of {MAX_NODE_DEPTH}",
-                stack.len() + 1
-            )));
+            return Err(self.invalid(
+                format!("nodes[{i}]"),
+                format!(
+                    "node {i} is nested {} deep, more than the limit of {MAX_NODE_DEPTH}",
+                    stack.len() + 1
+                ),
+            ));
         }
         visited[i] = true;
+        let doc = self.doc;
+        let n = &doc.nodes[i];
         let local = local_matrix(n);
         if !finite_matrix(&local) {
-            return Err(self.err(format!("node {i} has a NaN or infinite transform")));
+            return Err(self.invalid(
+                format!("nodes[{i}]"),
+                format!("node {i} has a NaN or infinite transform"),
+            ));
         }
         let world = *parent * local;
-        let label = match n.name() {
+        let label = match n.name.as_deref() {
             Some(s) if !s.trim().is_empty() => s.trim().replace('/', "_"),
             _ => format!("node{i}"),
         };
@@ -338,38 +543,34 @@ impl<'a> Converter<'a> {
             .chars()
             .map(|c| if c.is_control() { ' ' } else { c })
             .collect();
-        if let Some(cam) = n.camera() {
-            self.camera(&cam, &world, &path);
+        if let Some(cam) = n.camera {
+            self.camera(cam, &world, &path);
         }
-        if let Some(mesh) = n.mesh() {
+        if let Some(mesh) = n.mesh {
             self.out.push(Record::Object(path.clone()));
             if self.keep {
-                let dname = self.define_mesh(&mesh)?;
+                let dname = self.define_mesh(mesh)?;
                 // glTF says nothing of a material at the placement: the
                 // define's own `material` records carry it.
                 self.out
                     .push(Record::Instance(mog::Instance::from_dmat4(dname, &world)));
             } else {
-                let prims = self.mesh_records(&mesh, &world)?;
+                let prims = self.mesh_records(mesh, &world)?;
                 self.out.extend(prims);
             }
         }
         stack.push(i);
-        for ch in n.children() {
-            self.node(&ch, &world, &path, stack, visited)?;
+        for &ch in &n.children {
+            self.node(ch, &world, &path, stack, visited)?;
         }
         stack.pop();
         Ok(())
     }
 
-    fn define_mesh(&mut self, mesh: &gltf::Mesh) -> Result<String, Error> {
-        let dname = match mesh.name() {
-            Some(s) => format!(
-                "mesh{}_{}",
-                mesh.index(),
-                obj2mog::matmap::safe_identifier(s)
-            ),
-            None => format!("mesh{}", mesh.index()),
+    fn define_mesh(&mut self, mesh: usize) -> Result<String, Error> {
+        let dname = match self.doc.meshes[mesh].name.as_deref() {
+            Some(s) => format!("mesh{mesh}_{}", mog::import::safe_identifier(s)),
+            None => format!("mesh{mesh}"),
         };
         if !self
             .defined
@@ -384,11 +585,14 @@ impl<'a> Converter<'a> {
         Ok(dname)
     }
 
-    fn material_code(&mut self, m: gltf::Material) -> String {
-        let name = match (m.name(), m.index()) {
-            (Some(n), _) => n.to_string(),
-            (None, Some(i)) => format!("material{i}"),
-            (None, None) => return NO_MATERIAL.to_string(),
+    fn material_code(&mut self, m: Option<usize>) -> String {
+        let Some(mi_index) = m else {
+            return NO_MATERIAL.to_string();
+        };
+        let m = &self.doc.materials[mi_index];
+        let name = match m.name.as_deref() {
+            Some(n) => n.to_string(),
+            None => format!("material{mi_index}"),
         };
         let code = self.resolver.code(&name).to_string();
         if !self
@@ -396,16 +600,15 @@ impl<'a> Converter<'a> {
             .iter()
             .any(|r| matches!(r, Record::MatInfo(i) if i.code == code))
         {
-            let pbr = m.pbr_metallic_roughness();
-            let c = pbr.base_color_factor();
+            let c = m.base_colour;
             let mut mi = MatInfo {
                 code: code.clone(),
                 colour: Some([widen(c[0]), widen(c[1]), widen(c[2])]),
-                metallic: Some(widen(pbr.metallic_factor())),
-                roughness: Some(widen(pbr.roughness_factor())),
+                metallic: Some(widen(m.metallic)),
+                roughness: Some(widen(m.roughness)),
                 ..Default::default()
             };
-            if m.alpha_mode() == gltf::material::AlphaMode::Blend && c[3] < 1.0 {
+            if m.blend && c[3] < 1.0 {
                 mi.transmission = Some(1.0 - widen(c[3]));
             }
             if name != code {
@@ -425,15 +628,15 @@ impl<'a> Converter<'a> {
     }
 
     /// The records of a mesh's primitives, transformed by `t`.
-    fn mesh_records(&mut self, mesh: &gltf::Mesh, t: &DMat4) -> Result<Vec<Record>, Error> {
+    fn mesh_records(&mut self, mesh: usize, t: &DMat4) -> Result<Vec<Record>, Error> {
         let lin = DMat3::from_mat4(*t);
         let normal_m = lin.inverse().transpose();
         let mirror = lin.determinant() < 0.0;
         let mut out = Vec::new();
-        for prim in mesh.primitives() {
-            let what = format!("mesh {} primitive {}", mesh.index(), prim.index());
-            let mode = prim.mode();
-            let skip = match mode {
+        let doc = self.doc;
+        for (j, prim) in doc.meshes[mesh].primitives.iter().enumerate() {
+            let at = format!("meshes[{mesh}].primitives[{j}]");
+            let skip = match prim.mode {
                 Mode::Points => Some("points"),
                 Mode::Lines | Mode::LineLoop | Mode::LineStrip => Some("lines"),
                 _ => None,
@@ -445,74 +648,57 @@ impl<'a> Converter<'a> {
                 }
                 continue;
             }
-            let reader = prim.reader(|b| self.buffers.get(b.index()).map(|d| &d.0[..]));
-            let pos_acc = prim
-                .get(&gltf::Semantic::Positions)
-                .ok_or_else(|| self.err(format!("{what} has no POSITION attribute")))?;
-            let positions: Vec<[f32; 3]> = reader
-                .read_positions()
-                .ok_or_else(|| {
-                    self.err(format!(
-                        "{what}: POSITION accessor {} reads outside its buffer",
-                        pos_acc.index()
-                    ))
-                })?
+            let pos_path = format!("{at}.attributes.POSITION");
+            let raw = self.read(prim.position, &pos_path)?;
+            // POSITION is VEC3 FLOAT (checked): each value is an exact f32.
+            let positions: Vec<[f32; 3]> = raw
+                .chunks_exact(3)
+                .map(|c| [c[0] as f32, c[1] as f32, c[2] as f32])
                 .collect();
-            if positions.len() != pos_acc.count() {
-                return Err(self.err(format!(
-                    "{what}: POSITION accessor {} is shorter than its count {}",
-                    pos_acc.index(),
-                    pos_acc.count()
-                )));
-            }
             if let Some(k) = positions
                 .iter()
                 .position(|p| p.iter().any(|x| !x.is_finite()))
             {
-                return Err(self.err(format!(
-                    "{what}: vertex {k} has a NaN or infinite coordinate"
-                )));
+                return Err(self.invalid(
+                    pos_path,
+                    format!("vertex {k} has a NaN or infinite coordinate"),
+                ));
             }
             let nv = positions.len();
-            let read_attr = |sem: gltf::Semantic, n: usize| -> Option<usize> {
-                prim.get(&sem).map(|a| a.count()).filter(|&c| c != n)
+            let normals: Option<Vec<[f32; 3]>> = match prim.normal {
+                Some(a) => Some(
+                    self.read(a, &format!("{at}.attributes.NORMAL"))?
+                        .chunks_exact(3)
+                        .map(|c| [c[0] as f32, c[1] as f32, c[2] as f32])
+                        .collect(),
+                ),
+                None => None,
             };
-            let normals: Option<Vec<[f32; 3]>> = reader.read_normals().map(|r| r.collect());
-            let uvs: Option<Vec<[f32; 2]>> =
-                reader.read_tex_coords(0).map(|r| r.into_f32().collect());
-            for (sem, got) in [
-                (gltf::Semantic::Normals, normals.as_ref().map(Vec::len)),
-                (gltf::Semantic::TexCoords(0), uvs.as_ref().map(Vec::len)),
-            ] {
-                if read_attr(sem.clone(), nv).is_some() || got.is_some_and(|g| g != nv) {
-                    return Err(self.err(format!(
-                        "{what}: attribute {sem:?} does not have one value per vertex ({nv})"
-                    )));
-                }
-            }
-            let indices: Vec<u32> = match reader.read_indices() {
-                Some(r) => r.into_u32().collect(),
-                None if prim.indices().is_some() => {
-                    return Err(self.err(format!("{what}: index accessor reads outside its buffer")))
-                }
+            let uvs: Option<Vec<[f32; 2]>> = match prim.texcoord {
+                Some(a) => Some(
+                    self.read(a, &format!("{at}.attributes.TEXCOORD_0"))?
+                        .chunks_exact(2)
+                        .map(|c| [c[0] as f32, c[1] as f32])
+                        .collect(),
+                ),
+                None => None,
+            };
+            let indices: Vec<u32> = match prim.indices {
+                Some(a) => self
+                    .read(a, &format!("{at}.indices"))?
+                    .into_iter()
+                    .map(|x| x as u32)
+                    .collect(),
                 None => (0..nv as u32).collect(),
             };
-            if let Some(acc) = prim.indices() {
-                if indices.len() != acc.count() {
-                    return Err(self.err(format!(
-                        "{what}: index accessor {} is shorter than its count {}",
-                        acc.index(),
-                        acc.count()
-                    )));
-                }
-            }
             if let Some(&bad) = indices.iter().find(|&&i| i as usize >= nv) {
-                return Err(self.err(format!(
-                    "{what}: index {bad} is out of range; the primitive has {nv} vertices"
-                )));
+                return Err(self.invalid(
+                    format!("{at}.indices"),
+                    format!("index {bad} is out of range; the primitive has {nv} vertices"),
+                ));
             }
-            let tris = triangles(mode, &indices);
-            let material = self.material_code(prim.material());
+            let tris = triangles(prim.mode, &indices);
+            let material = self.material_code(prim.material);
             let mut vt = Vertices {
                 positions: positions
                     .iter()
@@ -540,9 +726,30 @@ impl<'a> Converter<'a> {
             {
                 vt.normals = None;
             }
+            if vt
+                .uvs
+                .as_ref()
+                .is_some_and(|u| u.iter().flatten().any(|x| !x.is_finite()))
+            {
+                vt.uvs = None;
+            }
+            if let Some(k) = vt.positions.iter().position(|p| !p.is_finite()) {
+                return Err(self.invalid(
+                    pos_path,
+                    format!("vertex {k} leaves the range of f64 after its node transforms"),
+                ));
+            }
             if tris.is_empty() {
                 continue;
             }
+            let p = &vt.positions;
+            self.zero_area += tris
+                .iter()
+                .filter(|[a, b, c]| {
+                    let (a, b, c) = (p[*a as usize], p[*b as usize], p[*c as usize]);
+                    (b - a).cross(c - a).length_squared() == 0.0
+                })
+                .count();
             out.push(Record::Material(material));
             out.push(Record::Vertices(vt));
             for [a, b, c] in tris {
@@ -553,7 +760,8 @@ impl<'a> Converter<'a> {
         Ok(out)
     }
 
-    fn camera(&mut self, cam: &gltf::Camera, world: &DMat4, path: &str) {
+    fn camera(&mut self, cam_index: usize, world: &DMat4, path: &str) {
+        let cam = &self.doc.cameras[cam_index];
         let lin = DMat3::from_mat4(*world);
         let vp = world.transform_point3(DVec3::ZERO) + DVec3::ZERO;
         let vd = (lin * -DVec3::Z).normalize() + DVec3::ZERO;
@@ -561,9 +769,10 @@ impl<'a> Converter<'a> {
         let f = mog::write::fmt_f64;
         let v3 = |v: DVec3| format!("{} {} {}", f(v.x), f(v.y), f(v.z));
         let name = cam
-            .name()
+            .name
+            .as_deref()
             .map(|s| s.replace(char::is_whitespace, "_"))
-            .unwrap_or_else(|| format!("camera{}", cam.index()));
+            .unwrap_or_else(|| format!("camera{cam_index}"));
         // A node scaled to zero (or collapsed onto a line) leaves the camera
         // no direction: a view of NaNs would be worse than none.
         if !(vd.is_finite() && vu.is_finite() && vp.is_finite()) || vd.cross(vu).length() < 1e-9 {
@@ -576,9 +785,9 @@ impl<'a> Converter<'a> {
             });
             return;
         }
-        let view = match cam.projection() {
-            gltf::camera::Projection::Perspective(p) => {
-                let yfov = widen(p.yfov());
+        let view = match cam.projection {
+            Projection::Perspective { yfov, aspect } => {
+                let yfov = widen(yfov);
                 let mut s = format!(
                     "-vtv -vp {} -vd {} -vu {} -vv {}",
                     v3(vp),
@@ -586,19 +795,19 @@ impl<'a> Converter<'a> {
                     v3(vu),
                     f(yfov.to_degrees())
                 );
-                if let Some(a) = p.aspect_ratio() {
+                if let Some(a) = aspect {
                     let h = 2.0 * ((yfov / 2.0).tan() * widen(a)).atan();
                     s.push_str(&format!(" -vh {}", f(h.to_degrees())));
                 }
                 s
             }
-            gltf::camera::Projection::Orthographic(o) => format!(
+            Projection::Orthographic { xmag, ymag } => format!(
                 "-vtl -vp {} -vd {} -vu {} -vh {} -vv {}",
                 v3(vp),
                 v3(vd),
                 v3(vu),
-                f(2.0 * widen(o.xmag())),
-                f(2.0 * widen(o.ymag()))
+                f(2.0 * widen(xmag)),
+                f(2.0 * widen(ymag))
             ),
         };
         self.header

@@ -1,6 +1,6 @@
 use clap::Parser;
 use cliutil::{Failure, Output, Warnings};
-use obj2mog::matmap::MaterialMap;
+use mog::import::MaterialMap;
 use std::io::{Read, Write};
 use std::path::PathBuf;
 
@@ -61,40 +61,45 @@ fn run(args: &Args) -> Result<(), Failure> {
             MaterialMap::parse(&text, &name).map_err(|e| Failure::Input(e.to_string()))?
         }
     };
-    let opts = gltf2mog::Options {
+    let mut opts = gltf2mog::Options {
         map,
         keep_instances: args.keep_instances,
+        base_dir: None,
     };
     let name = cliutil::input_name(args.file.as_deref());
-    let conv = match args.file.as_deref().filter(|p| p.as_os_str() != "-") {
-        Some(p) => gltf2mog::convert_path(p, &opts),
+    // The whole file is converted in memory before anything is written (a
+    // broken file writes nothing), so the records are collected here.
+    let mut recs: Vec<mog::Located> = Vec::new();
+    let report = match args.file.as_deref().filter(|p| p.as_os_str() != "-") {
+        Some(p) => gltf2mog::import_path(p, &opts, &mut recs),
         None => {
             let mut bytes = Vec::new();
             std::io::stdin()
                 .read_to_end(&mut bytes)
                 .map_err(|e| Failure::Input(format!("{name}: cannot read: {e}")))?;
-            gltf2mog::convert_bytes(&bytes, &name, None, &opts)
+            opts.base_dir = None;
+            gltf2mog::import(&bytes, &name, &opts, &mut recs)
         }
     }
     .map_err(|e| Failure::Input(e.to_string()))?;
     // Check every record before the first byte goes out: a record the
     // writer would refuse must not leave half a stream on standard output.
-    if let Some(m) = conv.records.iter().find_map(|r| r.validate().err()) {
+    if let Some(m) = recs.iter().find_map(|r| r.record.validate().err()) {
         return Err(Failure::Input(format!("{name}: cannot write MOG: {m}")));
     }
     let mut warnings = Warnings::new(PROG, args.strict);
-    for w in &conv.warnings {
+    for w in &report.warnings {
         warnings.warn(w.kind, &w.message)?;
     }
     let mut out = Output::create(args.output.as_deref())?;
     if args.list_materials {
-        out.write_all(conv.resolver.listing(&name).as_bytes())?;
+        out.write_all(report.materials.listing(&name).as_bytes())?;
         warnings.summarize();
         return out.finish();
     }
     let mut w = mog::write::Writer::new(out, &cliutil::provenance_line(PROG))?;
-    for r in &conv.records {
-        w.write(r)?;
+    for r in &recs {
+        w.write(&r.record)?;
     }
     w.finish()?;
     warnings.summarize();

@@ -128,7 +128,9 @@ fn features_keep_strips_fans_sparse_and_materials() {
         .count();
     // slab 2 x 2 nodes, strip 3, fan 6, sparse 1
     assert_eq!(faces, 4 + 3 + 6 + 1);
-    assert_eq!(c.warnings.len(), 1);
+    // The sparse triangle (0 0 0, 0 2 0, 0 1 0) is collinear: counted.
+    let kinds: Vec<&str> = c.warnings.iter().map(|w| w.kind).collect();
+    assert_eq!(kinds, ["no-surface", "zero-area"]);
     let codes: Vec<&str> = c.resolver.seen().iter().map(|s| s.1.as_str()).collect();
     assert_eq!(codes, ["Brushed_Steel", "Glass", "material2"]);
     let views: Vec<&Record> = c

@@ -77,6 +77,7 @@ pub mod context;
 pub mod error;
 pub mod geom;
 mod grammar;
+pub mod import;
 pub mod info;
 pub mod measure;
 pub mod read;

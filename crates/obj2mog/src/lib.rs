@@ -10,7 +10,7 @@
 //! combinations its faces use. Faces stay n-gons: MOG's `mogtri` triangulates
 //! concave faces correctly where a fan (obj2rad's way) does not.
 
-pub mod matmap;
+pub use mog::import as matmap;
 pub mod scan;
 
 use glam::DVec3;

@@ -1,19 +1,85 @@
-//! Material mapping: source material names (OBJ `usemtl`, glTF material
-//! names) to material codes, by a `--map` file (`docs/formats/material-map.md`),
-//! and the pass-through of unmapped names as identifiers Radiance accepts.
+//! What every importer shares (eagle2mog, obj2mog, gltf2mog), so that no
+//! importer depends on another: the material map (source material names, OBJ
+//! `usemtl` or glTF material names, to material codes, by a `--map` file,
+//! `docs/formats/material-map.md`), the pass-through of unmapped names as
+//! identifiers Radiance accepts, the counted [`Warning`], the [`Report`] an
+//! import ends with and the record [`Sink`] it writes into.
 //!
-//! It lives here and `gltf2mog` uses it too, so both importers map, list and
-//! make names safe the same way.
+//! Every importer has the same shape: bytes or a reader in, located records
+//! into a sink, a [`Report`] (warnings, material names) or a located error out:
+//!
+//! ```
+//! use mog::import::{MaterialMap, Resolver, Sink};
+//! use mog::{Located, Loc, Record};
+//!
+//! let map = MaterialMap::parse("\"Brushed Metal\" 00010\n* 00001\n", "m.map")?;
+//! let mut r = Resolver::new(map);
+//! assert_eq!(r.code("Brushed Metal"), "00010");
+//! assert_eq!(r.code("oak"), "00001");
+//!
+//! // A Vec of located records is a sink, as is any FnMut(Located).
+//! let mut recs: Vec<Located> = Vec::new();
+//! recs.record(Located { loc: Loc::new("a.obj", 3, 1), record: Record::Material("00010".into()) })?;
+//! assert_eq!(recs[0].loc.to_string(), "a.obj:3:1");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
+use crate::Located;
 use std::collections::BTreeMap;
 use std::fmt;
+use std::io;
+
+/// A lossy-but-legal event of an import, already counted where it repeats
+/// (`skipped 12 line elements`); `kind` is a short stable key the binaries
+/// use to collapse repeats and that `--strict` turns into an error.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Warning {
+    /// Stable key: `no-surface`, `zero-area`, `unsupported`, ...
+    pub kind: &'static str,
+    /// The full message, `file[:line:col]: text`.
+    pub message: String,
+}
+
+/// What an import tells besides its records.
+#[derive(Debug, Clone, Default)]
+pub struct Report {
+    /// Counted warnings, in the order met.
+    pub warnings: Vec<Warning>,
+    /// Every source material name with the code it got (for `--list-materials`).
+    pub materials: Resolver,
+}
+
+/// Where an importer puts its records, one at a time, so a streaming
+/// importer needs no vector of the whole model. An error (the output went
+/// away) stops the import, which returns it.
+pub trait Sink {
+    /// Takes one record.
+    fn record(&mut self, rec: Located) -> io::Result<()>;
+}
+
+impl Sink for Vec<Located> {
+    fn record(&mut self, rec: Located) -> io::Result<()> {
+        self.push(rec);
+        Ok(())
+    }
+}
+
+impl<F: FnMut(Located) -> io::Result<()>> Sink for F {
+    fn record(&mut self, rec: Located) -> io::Result<()> {
+        self(rec)
+    }
+}
 
 /// An error in a map file, located.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct MapError {
+    /// The map file's name.
     pub file: String,
+    /// 1-based line.
     pub line: usize,
+    /// 1-based column.
     pub col: usize,
+    /// What is wrong.
     pub message: String,
 }
 
@@ -95,7 +161,7 @@ impl MaterialMap {
                 }
             }
             let code = toks[0];
-            mog::check_token_name("material", code).map_err(|m| err(code_col, m))?;
+            crate::check_token_name("material", code).map_err(|m| err(code_col, m))?;
             if name.is_empty() {
                 return Err(err(start + 1, "empty material name".into()));
             }
@@ -115,6 +181,7 @@ impl MaterialMap {
         Ok(map)
     }
 
+    /// The code the map gives `name`, if it names it.
     pub fn get(&self, name: &str) -> Option<&str> {
         self.entries.get(name).map(String::as_str)
     }
@@ -154,6 +221,7 @@ pub struct Resolver {
 }
 
 impl Resolver {
+    /// A resolver handing out the codes of `map`.
     pub fn new(map: MaterialMap) -> Resolver {
         let mut r = Resolver {
             map,
