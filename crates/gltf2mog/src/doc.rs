@@ -635,22 +635,23 @@ fn accessor(a: &Value, p: &Path, views: &[View]) -> R<Accessor> {
     let count = req(o, p, "count", uint)?;
     let comp = req(o, p, "componentType", component)?;
     let t = req(o, p, "type", string)?;
-    let (components, type_name) =
-        match t.as_str() {
-            "SCALAR" => (1, "SCALAR"),
-            "VEC2" => (2, "VEC2"),
-            "VEC3" => (3, "VEC3"),
-            "VEC4" => (4, "VEC4"),
-            "MAT2" => (4, "MAT2"),
-            "MAT3" => (9, "MAT3"),
-            "MAT4" => (16, "MAT4"),
-            _ => return bad(
+    let (components, type_name) = match t.as_str() {
+        "SCALAR" => (1, "SCALAR"),
+        "VEC2" => (2, "VEC2"),
+        "VEC3" => (3, "VEC3"),
+        "VEC4" => (4, "VEC4"),
+        "MAT2" => (4, "MAT2"),
+        "MAT3" => (9, "MAT3"),
+        "MAT4" => (16, "MAT4"),
+        _ => {
+            return bad(
                 &p.key("type"),
                 format!(
                     "type '{t}' is unknown; expected SCALAR, VEC2, VEC3, VEC4, MAT2, MAT3 or MAT4"
                 ),
-            ),
-        };
+            )
+        }
+    };
     let normalized = match o.get("normalized") {
         None => false,
         Some(Value::Bool(b)) => *b,

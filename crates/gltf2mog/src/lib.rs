@@ -301,9 +301,8 @@ fn convert_all(bytes: &[u8], name: &str, opts: &Options) -> Result<(Vec<Record>,
         keep: opts.keep_instances,
     };
     let mut visited = vec![false; doc.nodes.len()];
-    let mut stack = Vec::new();
     for &n in &doc.roots {
-        c.node(n, &y_up_to_z_up(), "", &mut stack, &mut visited)?;
+        c.walk(n, &mut visited)?;
     }
     let total: usize = c.skipped.iter().map(|(_, n)| n).sum();
     if total > 0 {
@@ -377,6 +376,15 @@ struct Converter<'a> {
     skipped: Vec<(&'static str, usize)>,
     zero_area: usize,
     keep: bool,
+}
+
+/// One node on the walk's stack.
+struct Frame {
+    node: usize,
+    world: DMat4,
+    path: String,
+    /// The next child to visit.
+    next: usize,
 }
 
 fn local_matrix(n: &doc::Node) -> DMat4 {
@@ -482,22 +490,47 @@ impl<'a> Converter<'a> {
         Ok(r.read(a))
     }
 
-    fn node(
+    /// Walks the tree under `root` depth first, children in order, with an
+    /// explicit stack: a deep file cannot overflow the thread's stack (a
+    /// library may run on a small one).
+    fn walk(&mut self, root: usize, visited: &mut [bool]) -> Result<(), Error> {
+        let doc = self.doc;
+        let mut stack: Vec<Frame> = Vec::new();
+        let f = self.visit(root, &y_up_to_z_up(), "", &stack, visited)?;
+        stack.push(f);
+        while let Some(top) = stack.last_mut() {
+            let children = &doc.nodes[top.node].children;
+            if top.next < children.len() {
+                let ch = children[top.next];
+                top.next += 1;
+                let (world, path) = (top.world, top.path.clone());
+                let f = self.visit(ch, &world, &path, &stack, visited)?;
+                stack.push(f);
+            } else {
+                stack.pop();
+            }
+        }
+        Ok(())
+    }
+
+    /// Converts node `i` itself (camera, mesh) under its parent's transform.
+    fn visit(
         &mut self,
         i: usize,
         parent: &DMat4,
         path: &str,
-        stack: &mut Vec<usize>,
+        stack: &[Frame],
         visited: &mut [bool],
-    ) -> Result<(), Error> {
-        if let Some(pos) = stack.iter().position(|&s| s == i) {
+    ) -> Result<Frame, Error> {
+        if let Some(pos) = stack.iter().position(|f| f.node == i) {
             let cycle: Vec<String> = stack[pos..]
                 .iter()
-                .chain(std::iter::once(&i))
+                .map(|f| f.node)
+                .chain(std::iter::once(i))
                 .map(|k| k.to_string())
                 .collect();
             return Err(self.invalid(
-                format!("nodes[{}].children", stack[stack.len() - 1]),
+                format!("nodes[{}].children", stack[stack.len() - 1].node),
                 format!(
                     "node cycle: nodes {} form a loop; expected a tree",
                     cycle.join(" -> ")
@@ -559,12 +592,12 @@ impl<'a> Converter<'a> {
                 self.out.extend(prims);
             }
         }
-        stack.push(i);
-        for &ch in &n.children {
-            self.node(ch, &world, &path, stack, visited)?;
-        }
-        stack.pop();
-        Ok(())
+        Ok(Frame {
+            node: i,
+            world,
+            path,
+            next: 0,
+        })
     }
 
     fn define_mesh(&mut self, mesh: usize) -> Result<String, Error> {

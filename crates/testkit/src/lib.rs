@@ -8,6 +8,8 @@
 //! * [`radiance`]: the real Radiance binaries (pyradiance in the project's
 //!   `.venv`), failing rather than skipping under `CI=true`.
 
+pub mod mutate;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
