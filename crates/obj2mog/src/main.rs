@@ -1,7 +1,7 @@
 use clap::Parser;
 use cliutil::{Failure, Output, Warnings};
-use obj2mog::matmap::MaterialMap;
-use std::io::{Read, Write};
+use mog::import::MaterialMap;
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 /// Convert a Wavefront OBJ file (and its .mtl libraries) to MOG.
@@ -11,8 +11,12 @@ use std::path::{Path, PathBuf};
 /// then `face` records). Faces stay n-gons, so `mogtri` can triangulate
 /// concave ones correctly. Negative (relative) indices are resolved. `usemtl`
 /// names become material codes through --map, or pass through made safe for
-/// Radiance; .mtl colours are recorded as `matinfo`. Errors name the file,
-/// line and column; nothing is written when the input is broken.
+/// Radiance; .mtl colours are recorded as `matinfo` (a missing .mtl is a
+/// warning). `l` and `p` elements, a vertex weight w and standard statements
+/// MOG cannot keep (free-form geometry, display attributes) are counted in
+/// warnings. Faces stream out as they are read, so memory stays flat in the
+/// number of faces. Errors name the file, line and column; a file found
+/// broken before its first MiB of output writes nothing.
 #[derive(Parser, Debug)]
 #[command(
     name = "obj2mog",
@@ -75,35 +79,93 @@ fn run(args: &Args) -> Result<(), Failure> {
         up: mog::UpAxis::from_token(&args.up).expect("clap checked the axis"),
         base_dir: PathBuf::from("."),
     };
-    let conv = if stdin {
-        let mut text = Vec::new();
-        std::io::stdin()
-            .read_to_end(&mut text)
-            .map_err(|e| Failure::Input(format!("{name}: cannot read: {e}")))?;
-        obj2mog::convert_text(&text, &name, &opts)
-    } else {
+    let (_, input) = cliutil::open_input(args.file.as_deref())?;
+    if !stdin {
         let p = args.file.as_deref().expect("a file");
         if let Some(d) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
             opts.base_dir = d.to_path_buf();
         }
-        obj2mog::convert_path(p, &opts)
     }
-    .map_err(|e| Failure::Input(e.to_string()))?;
-    let mut warnings = Warnings::new(PROG, args.strict);
-    for w in &conv.warnings {
-        warnings.warn(w.kind, &w.message)?;
-    }
-    let mut out = Output::create(args.output.as_deref())?;
     if args.list_materials {
-        out.write_all(conv.resolver.listing(&name).as_bytes())?;
+        // Read everything, write no records: only the names are wanted.
+        let mut none = |_: mog::Located| Ok(());
+        let report = obj2mog::import(input, &name, &opts, &mut none).map_err(failure)?;
+        let mut warnings = Warnings::new(PROG, args.strict);
+        for w in &report.warnings {
+            warnings.warn(w.kind, &w.message)?;
+        }
+        let mut out = Output::create(args.output.as_deref())?;
+        out.write_all(report.materials.listing(&name).as_bytes())?;
         warnings.summarize();
         return out.finish();
     }
+    // Records stream out as they are read: the pipe's next stage starts
+    // after the first MiB and memory stays flat. A file found broken (or a
+    // warning under --strict) before then writes nothing; a later error ends
+    // a partial stream on standard output (exit 1) and leaves no `-o` file.
+    let out = Deferred {
+        out: Output::create(args.output.as_deref())?,
+        buf: Vec::with_capacity(DEFER),
+        through: false,
+    };
     let mut w = mog::write::Writer::new(out, &cliutil::provenance_line(PROG))?;
-    conv.for_each_record(|r| w.write(r))?;
+    let mut sink = |r: mog::Located| w.write(&r.record);
+    let report = obj2mog::import(input, &name, &opts, &mut sink).map_err(failure)?;
+    let mut warnings = Warnings::new(PROG, args.strict);
+    for wn in &report.warnings {
+        warnings.warn(wn.kind, &wn.message)?;
+    }
     w.finish()?;
     warnings.summarize();
-    w.into_inner().finish()
+    w.into_inner().finish()?.finish()
+}
+
+/// Output held back until this many bytes.
+const DEFER: usize = 1 << 20;
+
+/// Holds the first [`DEFER`] bytes back, then writes through.
+struct Deferred<W: Write> {
+    out: W,
+    buf: Vec<u8>,
+    through: bool,
+}
+
+impl<W: Write> Write for Deferred<W> {
+    fn write(&mut self, b: &[u8]) -> std::io::Result<usize> {
+        if self.through {
+            return self.out.write(b);
+        }
+        self.buf.extend_from_slice(b);
+        if self.buf.len() >= DEFER {
+            self.out.write_all(&self.buf)?;
+            self.buf = Vec::new();
+            self.through = true;
+        }
+        Ok(b.len())
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        if self.through {
+            self.out.flush()
+        } else {
+            Ok(())
+        }
+    }
+}
+
+impl<W: Write> Deferred<W> {
+    /// Writes what is held back; the input was good.
+    fn finish(mut self) -> std::io::Result<W> {
+        self.out.write_all(&self.buf)?;
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+fn failure(e: obj2mog::Error) -> Failure {
+    match e {
+        obj2mog::Error::Sink(io) => Failure::from(io),
+        other => Failure::Input(other.to_string()),
+    }
 }
 
 #[cfg(test)]

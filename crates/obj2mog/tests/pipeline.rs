@@ -182,17 +182,40 @@ fn cornell_box_keeps_every_face_and_material() {
     let path = data("cornell_box.obj");
     let conv = convert_path(&path, &opts_for(&path)).unwrap();
     assert!(conv.warnings.is_empty(), "{:?}", conv.warnings);
-    let faces: usize = conv.meshes.iter().map(|m| m.arities.len()).sum();
-    assert_eq!(faces, 18);
-    assert!(conv.meshes.iter().flat_map(|m| &m.arities).all(|&n| n == 4));
+    let recs: Vec<&Record> = conv.records.iter().map(|l| &l.record).collect();
+    let faces: Vec<&mog::Face> = recs
+        .iter()
+        .filter_map(|r| match r {
+            Record::Face(f) => Some(f),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(faces.len(), 18);
+    assert!(faces.iter().all(|f| f.indices.len() == 4));
     let used: Vec<&str> = conv.resolver.seen().iter().map(|s| s.0.as_str()).collect();
     assert_eq!(used, ["white", "light", "green", "red"]);
-    let objects: Vec<&str> = conv.meshes.iter().map(|m| m.object.as_str()).collect();
+    let objects: Vec<&str> = recs
+        .iter()
+        .filter_map(|r| match r {
+            Record::Object(o) => Some(o.as_str()),
+            _ => None,
+        })
+        .collect();
     assert!(objects.contains(&"tall_block") && !objects.contains(&"front_wall"));
     // `f -4 -3 -2 -1` after the light's four vertices is the light itself.
-    let light = conv.meshes.iter().find(|m| m.object == "light").unwrap();
-    assert_eq!(light.vertices.positions[0], DVec3::new(343.0, 548.0, 227.0));
-    assert_eq!(light.indices, [0, 1, 2, 3]);
+    let at = recs
+        .iter()
+        .position(|r| matches!(r, Record::Object(o) if o == "light"))
+        .unwrap();
+    let Some(Record::Vertices(v)) = recs[at..].iter().find(|r| matches!(r, Record::Vertices(_)))
+    else {
+        panic!("no vertex table after object light")
+    };
+    assert_eq!(v.positions[0], DVec3::new(343.0, 548.0, 227.0));
+    let Some(Record::Face(f)) = recs[at..].iter().find(|r| matches!(r, Record::Face(_))) else {
+        panic!()
+    };
+    assert_eq!(f.indices, [0, 1, 2, 3]);
 }
 
 proptest! {

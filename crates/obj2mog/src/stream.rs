@@ -1,0 +1,878 @@
+//! The streaming OBJ reader: one pass over the bytes, faces written as they
+//! are read, memory bounded by the vertex tables (`v`, `vt`, `vn`) and one
+//! chunk of faces.
+//!
+//! OBJ faces index one global vertex list with separate position, texture
+//! and normal indices; MOG faces index a `vertices` table whose rows carry
+//! all three. Faces are therefore gathered in chunks, one per run of faces
+//! with the same group/object and material (what tobj calls a model) or at
+//! most [`CHUNK_FACES`] faces; each chunk becomes one `vertices` record of
+//! the distinct (v, vt, vn) corners its faces use, in order of first use,
+//! then its `face` records. Small files come out exactly as tobj's models
+//! made them; a large group is split into several tables, which costs a
+//! few repeated vertices at the seams and keeps memory flat in the number
+//! of faces.
+//!
+//! Every statement is checked as it is read and a broken one is an error at
+//! `file:line:col` naming the token. Statements of the OBJ specification
+//! that MOG cannot keep (free-form geometry, display and render attributes,
+//! `l` and `p` elements, smoothing groups, a `w` weight that is not 1) are
+//! counted and reported once each; only text that is no OBJ statement is an
+//! error. `.mtl` libraries are parsed by tobj, which does that well.
+
+use crate::{matinfo, Error, Options, NO_MATERIAL};
+use mog::import::{Report, Resolver, Sink, Warning};
+use mog::{Face, Loc, Located, Record, Vertices};
+use std::collections::{BTreeMap, HashMap};
+use std::hash::{BuildHasherDefault, Hasher};
+use std::io::BufRead;
+use std::path::Path;
+use std::sync::Arc;
+
+/// Most faces gathered before a chunk is written.
+pub const CHUNK_FACES: usize = 1 << 16;
+
+/// Statements of the OBJ specification that MOG has no use for: free-form
+/// geometry, grouping and display/render attributes (and `vw`, which some
+/// exporters write). Skipped, counted in a warning.
+pub const UNSUPPORTED: &[&str] = &[
+    "vp",
+    "cstype",
+    "deg",
+    "bmat",
+    "step",
+    "curv",
+    "curv2",
+    "surf",
+    "parm",
+    "trim",
+    "hole",
+    "scrv",
+    "sp",
+    "end",
+    "con",
+    "mg",
+    "bevel",
+    "c_interp",
+    "d_interp",
+    "lod",
+    "usemap",
+    "maplib",
+    "shadow_obj",
+    "trace_obj",
+    "ctech",
+    "stech",
+    "res",
+    "call",
+    "csh",
+    "vw",
+    "bsp",
+    "bzp",
+    "cdc",
+    "cdp",
+];
+
+/// A fast hasher for the (v, vt, vn) corner keys (no HashDoS concern: the
+/// keys are indices already checked in range, and nothing iterates the map).
+#[derive(Default)]
+struct CornerHasher(u64);
+
+impl Hasher for CornerHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.0 = (self.0.rotate_left(5) ^ u64::from(b)).wrapping_mul(0x517c_c1b7_2722_0a95);
+        }
+    }
+    fn write_u32(&mut self, i: u32) {
+        self.0 = (self.0.rotate_left(5) ^ u64::from(i)).wrapping_mul(0x517c_c1b7_2722_0a95);
+    }
+}
+
+type CornerMap = HashMap<(u32, u32, u32), u32, BuildHasherDefault<CornerHasher>>;
+
+fn is_blank(c: u8) -> bool {
+    c == b' ' || (b'\t'..=b'\r').contains(&c)
+}
+
+/// Byte ranges of `line`'s blank-separated tokens. Only ASCII blanks
+/// separate (as tobj and tinyobjloader read OBJ); columns are byte offsets + 1.
+fn split(line: &[u8], out: &mut Vec<(usize, usize)>) {
+    out.clear();
+    let mut i = 0;
+    while i < line.len() {
+        while i < line.len() && is_blank(line[i]) {
+            i += 1;
+        }
+        if i == line.len() {
+            break;
+        }
+        let s = i;
+        while i < line.len() && !is_blank(line[i]) {
+            i += 1;
+        }
+        out.push((s, i));
+    }
+}
+
+/// A signed decimal integer, without the general parser (face indices are
+/// the bulk of an OBJ file).
+fn int(b: &[u8]) -> Option<i64> {
+    let (neg, d) = match b.first()? {
+        b'-' => (true, &b[1..]),
+        b'+' => (false, &b[1..]),
+        _ => (false, b),
+    };
+    if d.is_empty() || d.len() > 18 {
+        return None;
+    }
+    let mut v: i64 = 0;
+    for &c in d {
+        if !c.is_ascii_digit() {
+            return None;
+        }
+        v = v * 10 + i64::from(c - b'0');
+    }
+    Some(if neg { -v } else { v })
+}
+
+/// `mtllib` file names: several per line. A name may hold blanks: Blender
+/// groups the line by its `.mtl` extensions ("my lib.mtl other.mtl" is two
+/// names), tinyobjloader splits at blanks not escaped by `\`. Both agree
+/// on every ordinary line; a line with `.mtl` in it is read Blender's way,
+/// any other tinyobjloader's.
+pub fn mtllib_names(rest: &str) -> Vec<String> {
+    let rest = rest.trim();
+    let lower = rest.to_ascii_lowercase();
+    let mut names = Vec::new();
+    if lower.contains(".mtl") {
+        let mut start = 0;
+        let mut from = 0;
+        while let Some(k) = lower[from..].find(".mtl") {
+            let end = from + k + 4;
+            // An extension ends at a blank or the end of the line.
+            if end == rest.len() || rest.as_bytes()[end].is_ascii_whitespace() {
+                let n = rest[start..end].trim();
+                if !n.is_empty() {
+                    names.push(n.replace("\\ ", " "));
+                }
+                start = end;
+            }
+            from = end;
+        }
+        let tail = rest[start..].trim();
+        if !tail.is_empty() {
+            names.push(tail.replace("\\ ", " "));
+        }
+        return names;
+    }
+    let mut cur = String::new();
+    let mut chars = rest.chars().peekable();
+    while let Some(c) = chars.next() {
+        if c == '\\' && chars.peek().is_some_and(|n| n.is_whitespace()) {
+            cur.push(chars.next().unwrap_or(' '));
+        } else if c.is_whitespace() {
+            if !cur.is_empty() {
+                names.push(std::mem::take(&mut cur));
+            }
+        } else {
+            cur.push(c);
+        }
+    }
+    if !cur.is_empty() {
+        names.push(cur);
+    }
+    names
+}
+
+/// One chunk of faces with the same object and material.
+#[derive(Default)]
+struct Chunk {
+    /// Distinct corners (v, vt + 1, vn + 1; 0 = none) in order of first use.
+    corners: Vec<(u32, u32, u32)>,
+    /// Local index per face corner, faces one after another.
+    indices: Vec<u32>,
+    arities: Vec<u32>,
+    lines: Vec<(u32, u32)>,
+    map: CornerMap,
+    /// Generation stamps for the common position-only corner.
+    generation: u32,
+}
+
+struct State<'a> {
+    file: Arc<str>,
+    opts: &'a Options,
+    sink: &'a mut dyn Sink,
+    positions: Vec<[f64; 3]>,
+    uvs: Vec<[f64; 2]>,
+    normals: Vec<[f64; 3]>,
+    /// For position-only corners: the local index of global vertex v in the
+    /// current chunk, valid when `stamp[v] == chunk.generation`.
+    local: Vec<u32>,
+    stamp: Vec<u32>,
+    chunk: Chunk,
+    /// The object name and material name the current chunk's faces have.
+    object: String,
+    object_loc: Loc,
+    material: Option<String>,
+    material_loc: Loc,
+    /// What was last written, to write `object`/`material` only on change.
+    written_object: Option<String>,
+    written_material: Option<String>,
+    resolver: Resolver,
+    /// Codes given their matinfo already.
+    described: std::collections::BTreeSet<String>,
+    /// Materials of the libraries read so far; a later definition wins, as
+    /// in tobj.
+    library: BTreeMap<String, tobj::Material>,
+    libraries_loaded: usize,
+    used: Vec<String>,
+    warnings: Vec<Warning>,
+    degenerate: usize,
+    skipped: BTreeMap<&'static str, usize>,
+    unsupported: BTreeMap<String, usize>,
+    weights: usize,
+    partial_normals: usize,
+    partial_uvs: usize,
+}
+
+/// Reads OBJ from `input` and sends its records to `sink` as it goes;
+/// see the module doc. `mtllib` names are looked up in `opts.base_dir`.
+pub fn import(
+    mut input: impl BufRead,
+    file_name: &str,
+    opts: &Options,
+    sink: &mut dyn Sink,
+) -> Result<Report, Error> {
+    let file: Arc<str> = Arc::from(file_name);
+    let mut st = State {
+        file: file.clone(),
+        opts,
+        sink,
+        positions: Vec::new(),
+        uvs: Vec::new(),
+        normals: Vec::new(),
+        local: Vec::new(),
+        stamp: Vec::new(),
+        chunk: Chunk {
+            generation: 1,
+            ..Default::default()
+        },
+        object: "unnamed_object".to_string(),
+        object_loc: Loc::new(file.clone(), 0, 0),
+        material: None,
+        material_loc: Loc::new(file.clone(), 0, 0),
+        written_object: None,
+        written_material: None,
+        resolver: Resolver::new(opts.map.clone()),
+        described: Default::default(),
+        library: BTreeMap::new(),
+        libraries_loaded: 0,
+        used: Vec::new(),
+        warnings: Vec::new(),
+        degenerate: 0,
+        skipped: BTreeMap::new(),
+        unsupported: BTreeMap::new(),
+        weights: 0,
+        partial_normals: 0,
+        partial_uvs: 0,
+    };
+    let header = Loc::new(file.clone(), 0, 0);
+    st.emit(header.clone(), Record::Units(opts.units))?;
+    st.emit(header, Record::Up(opts.up))?;
+
+    let mut buf: Vec<u8> = Vec::with_capacity(256);
+    let mut joined: Vec<u8> = Vec::new();
+    let mut toks: Vec<(usize, usize)> = Vec::with_capacity(16);
+    let mut lno: u32 = 0;
+    loop {
+        buf.clear();
+        let n = input.read_until(b'\n', &mut buf).map_err(|e| Error::File {
+            file: file_name.to_string(),
+            message: format!("cannot read: {e}"),
+        })?;
+        if n == 0 {
+            break;
+        }
+        lno += 1;
+        let first_line = lno;
+        let mut line = trim_eol(&buf);
+        // `\` at the end of a line continues the statement on the next.
+        if line.last() == Some(&b'\\') {
+            joined.clear();
+            joined.extend_from_slice(&line[..line.len() - 1]);
+            loop {
+                buf.clear();
+                let n = input.read_until(b'\n', &mut buf).map_err(|e| Error::File {
+                    file: file_name.to_string(),
+                    message: format!("cannot read: {e}"),
+                })?;
+                if n == 0 {
+                    break;
+                }
+                lno += 1;
+                let next = trim_eol(&buf);
+                joined.push(b' ');
+                match next.strip_suffix(b"\\") {
+                    Some(more) => joined.extend_from_slice(more),
+                    None => {
+                        joined.extend_from_slice(next);
+                        break;
+                    }
+                }
+            }
+            line = &joined;
+        }
+        if std::str::from_utf8(line).is_err() {
+            return Err(st.at(first_line, 1, "not UTF-8 text; is this an OBJ file?".into()));
+        }
+        split(line, &mut toks);
+        let Some(&(s0, e0)) = toks.first() else {
+            continue;
+        };
+        let kw = &line[s0..e0];
+        if kw[0] == b'#' {
+            continue;
+        }
+        st.statement(line, &toks, first_line)?;
+    }
+    st.flush()?;
+    Ok(st.finish())
+}
+
+fn trim_eol(b: &[u8]) -> &[u8] {
+    let b = b.strip_suffix(b"\n").unwrap_or(b);
+    b.strip_suffix(b"\r").unwrap_or(b)
+}
+
+impl State<'_> {
+    fn at(&self, line: u32, col: usize, message: String) -> Error {
+        Error::At {
+            loc: Loc::new(self.file.clone(), line, col as u32),
+            message,
+        }
+    }
+
+    fn emit(&mut self, loc: Loc, record: Record) -> Result<(), Error> {
+        self.sink
+            .record(Located { loc, record })
+            .map_err(Error::Sink)
+    }
+
+    fn number(&self, line: &[u8], (s, e): (usize, usize), lno: u32) -> Result<f64, Error> {
+        // The line was checked to be UTF-8 and tokens split at ASCII bytes.
+        let t = std::str::from_utf8(&line[s..e]).unwrap_or("");
+        match mog::read::parse_number(t) {
+            Ok(x) => Ok(x),
+            Err(_) => match t.parse::<f64>() {
+                Ok(_) => Err(self.at(lno, s + 1, format!("'{t}' is not a finite number; NaN and infinite coordinates cannot be placed"))),
+                Err(_) => Err(self.at(lno, s + 1, format!("expected a number, found '{}'", short(t)))),
+            },
+        }
+    }
+
+    /// The rest of the line after the keyword, trimmed (names with blanks).
+    fn rest<'l>(line: &'l [u8], toks: &[(usize, usize)]) -> &'l str {
+        std::str::from_utf8(&line[toks[0].1..]).unwrap_or("").trim()
+    }
+
+    fn statement(&mut self, line: &[u8], toks: &[(usize, usize)], lno: u32) -> Result<(), Error> {
+        let (s0, e0) = toks[0];
+        let kw = &line[s0..e0];
+        let c0 = s0 + 1;
+        let nrest = toks.len() - 1;
+        match kw {
+            b"v" => {
+                // x y z, then optionally w (a weight of rational curves and
+                // surfaces: polygons ignore it, as obj2rad does) or r g b.
+                if nrest != 3 && nrest != 4 && nrest != 6 {
+                    let col = if nrest > 6 { toks[7].0 + 1 } else { c0 };
+                    return Err(self.at(lno, col, format!("expected 3 numbers after 'v' (or 4 with w, 6 with r g b), found {nrest}")));
+                }
+                let x = self.number(line, toks[1], lno)?;
+                let y = self.number(line, toks[2], lno)?;
+                let z = self.number(line, toks[3], lno)?;
+                for &t in &toks[4..] {
+                    let v = self.number(line, t, lno)?;
+                    if nrest == 4 && v != 1.0 {
+                        self.weights += 1;
+                    }
+                }
+                self.positions.push([x, y, z]);
+            }
+            b"vt" => {
+                if !(1..=3).contains(&nrest) {
+                    let col = if nrest > 3 { toks[4].0 + 1 } else { c0 };
+                    return Err(self.at(
+                        lno,
+                        col,
+                        format!("expected 1 to 3 numbers after 'vt', found {nrest}"),
+                    ));
+                }
+                let u = self.number(line, toks[1], lno)?;
+                let v = if nrest >= 2 {
+                    self.number(line, toks[2], lno)?
+                } else {
+                    0.0
+                };
+                if nrest == 3 {
+                    self.number(line, toks[3], lno)?;
+                }
+                self.uvs.push([u, v]);
+            }
+            b"vn" => {
+                if nrest != 3 {
+                    let col = if nrest > 3 { toks[4].0 + 1 } else { c0 };
+                    return Err(self.at(
+                        lno,
+                        col,
+                        format!("expected 3 numbers after 'vn', found {nrest}"),
+                    ));
+                }
+                let x = self.number(line, toks[1], lno)?;
+                let y = self.number(line, toks[2], lno)?;
+                let z = self.number(line, toks[3], lno)?;
+                self.normals.push([x, y, z]);
+            }
+            b"f" => {
+                if nrest < 3 {
+                    self.check_refs(line, toks, lno)?;
+                    self.degenerate += 1;
+                } else {
+                    self.corners(line, toks, lno)?;
+                    self.chunk.arities.push(nrest as u32);
+                    self.chunk.lines.push((lno, c0 as u32));
+                    if self.chunk.arities.len() >= CHUNK_FACES {
+                        self.flush()?;
+                    }
+                }
+            }
+            b"l" | b"p" => {
+                // Checked like faces, then counted: no surface.
+                self.check_refs(line, toks, lno)?;
+                let k = if kw == b"l" { "line" } else { "point" };
+                *self.skipped.entry(k).or_default() += 1;
+            }
+            b"o" | b"g" => {
+                // As tobj: the rest of the line names the object, and a
+                // name ends the faces of the one before.
+                let name = Self::rest(line, toks);
+                let name = if name.is_empty() {
+                    "unnamed_object"
+                } else {
+                    name
+                };
+                if name != self.object {
+                    self.flush()?;
+                    self.object = name.to_string();
+                }
+                self.object_loc = Loc::new(self.file.clone(), lno, c0 as u32);
+            }
+            b"s" => {
+                let v = if nrest > 0 {
+                    &line[toks[1].0..toks[1].1]
+                } else {
+                    b"off"
+                };
+                if v != b"off" && v != b"0" {
+                    *self
+                        .unsupported
+                        .entry("s (smoothing groups; only explicit vn normals are kept)".into())
+                        .or_default() += 1;
+                }
+            }
+            b"mtllib" => {
+                let names = mtllib_names(Self::rest(line, toks));
+                if names.is_empty() {
+                    return Err(self.at(lno, c0, "'mtllib' needs a file name".into()));
+                }
+                for n in names {
+                    self.load_library(&n, lno)?;
+                }
+            }
+            b"usemtl" => {
+                let name = Self::rest(line, toks);
+                if name.is_empty() {
+                    return Err(self.at(lno, c0, "'usemtl' needs a material name".into()));
+                }
+                if self.material.as_deref() != Some(name) {
+                    self.flush()?;
+                    self.material = Some(name.to_string());
+                }
+                self.material_loc = Loc::new(self.file.clone(), lno, c0 as u32);
+                if !self.used.iter().any(|u| u == name) {
+                    self.used.push(name.to_string());
+                }
+            }
+            k => {
+                let k = std::str::from_utf8(k).unwrap_or("?");
+                if UNSUPPORTED.contains(&k) {
+                    *self.unsupported.entry(format!("'{k}'")).or_default() += 1;
+                } else {
+                    return Err(self.at(lno, c0, format!("unknown OBJ statement '{}'; expected v, vt, vn, f, g, o, usemtl, mtllib, s or a comment", short(k))));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The 0-based (v, vt, vn) of one vertex reference, checked in range.
+    fn reference(
+        &self,
+        line: &[u8],
+        (s, e): (usize, usize),
+        lno: u32,
+    ) -> Result<(u32, Option<u32>, Option<u32>), Error> {
+        let t = &line[s..e];
+        let shown = || std::str::from_utf8(t).unwrap_or("?").to_string();
+        let mut parts: [&[u8]; 3] = [b""; 3];
+        let mut np = 0;
+        for p in t.split(|&c| c == b'/') {
+            if np == 3 {
+                np = 4;
+                break;
+            }
+            parts[np] = p;
+            np += 1;
+        }
+        if np > 3 || parts[0].is_empty() {
+            return Err(self.at(
+                lno,
+                s + 1,
+                format!(
+                    "bad vertex reference '{}'; expected v, v/vt, v//vn or v/vt/vn",
+                    short(&shown())
+                ),
+            ));
+        }
+        let mut out = [None; 3];
+        for (k, p) in parts[..np].iter().enumerate() {
+            if p.is_empty() {
+                continue;
+            }
+            let (what, whats, count) = [
+                ("vertex", "vertices", self.positions.len()),
+                ("texture coordinate", "texture coordinates", self.uvs.len()),
+                ("normal", "normals", self.normals.len()),
+            ][k];
+            let ps = std::str::from_utf8(p).unwrap_or("?");
+            let Some(idx) = int(p) else {
+                return Err(self.at(
+                    lno,
+                    s + 1,
+                    format!(
+                        "bad {what} index '{}' in '{}'; expected a non-zero integer",
+                        short(ps),
+                        short(&shown())
+                    ),
+                ));
+            };
+            let zero_based = if idx > 0 {
+                (idx as u64 - 1 < count as u64).then(|| idx as u64 - 1)
+            } else if idx < 0 && idx.unsigned_abs() <= count as u64 {
+                Some(count as u64 - idx.unsigned_abs())
+            } else {
+                None
+            };
+            let Some(i) = zero_based.filter(|&i| i < u32::MAX as u64) else {
+                return Err(self.at(
+                    lno,
+                    s + 1,
+                    format!(
+                        "{what} index {idx} in '{}' is out of range: {count} {} defined before this line",
+                        short(&shown()),
+                        if count == 1 { what } else { whats }
+                    ),
+                ));
+            };
+            out[k] = Some(i as u32);
+        }
+        Ok((out[0].unwrap_or(0), out[1], out[2]))
+    }
+
+    fn check_refs(&self, line: &[u8], toks: &[(usize, usize)], lno: u32) -> Result<(), Error> {
+        for &t in &toks[1..] {
+            self.reference(line, t, lno)?;
+        }
+        Ok(())
+    }
+
+    /// Adds a face's corners to the chunk.
+    fn corners(&mut self, line: &[u8], toks: &[(usize, usize)], lno: u32) -> Result<(), Error> {
+        for &t in &toks[1..] {
+            let (v, vt, vn) = self.reference(line, t, lno)?;
+            let ch = &mut self.chunk;
+            let local = if vt.is_none() && vn.is_none() {
+                let vi = v as usize;
+                if self.stamp.len() <= vi {
+                    self.stamp.resize(self.positions.len(), 0);
+                    self.local.resize(self.positions.len(), 0);
+                }
+                if self.stamp[vi] == ch.generation {
+                    self.local[vi]
+                } else {
+                    let l = ch.corners.len() as u32;
+                    ch.corners.push((v, 0, 0));
+                    self.stamp[vi] = ch.generation;
+                    self.local[vi] = l;
+                    l
+                }
+            } else {
+                let key = (v, vt.map_or(0, |x| x + 1), vn.map_or(0, |x| x + 1));
+                let next = ch.corners.len() as u32;
+                let l = *ch.map.entry(key).or_insert(next);
+                if l == next {
+                    ch.corners.push(key);
+                }
+                l
+            };
+            ch.indices.push(local);
+        }
+        Ok(())
+    }
+
+    fn load_library(&mut self, name: &str, lno: u32) -> Result<(), Error> {
+        let p = self.opts.base_dir.join(name);
+        let shown = p.display().to_string();
+        let f = match std::fs::File::open(&p) {
+            Ok(f) => f,
+            Err(e) => {
+                self.warnings.push(Warning {
+                    kind: "missing-mtl",
+                    message: format!(
+                        "{}:{lno}:1: cannot open material library '{name}' ({shown}): {e}; its materials keep their names without colours",
+                        self.file
+                    ),
+                });
+                return Ok(());
+            }
+        };
+        match tobj::load_mtl_buf(&mut std::io::BufReader::new(f)) {
+            Ok((mats, _)) => {
+                for m in mats {
+                    self.library.insert(m.name.clone(), m);
+                }
+                self.libraries_loaded += 1;
+                Ok(())
+            }
+            Err(e) => Err(Error::File {
+                file: shown,
+                message: format!("cannot read material library: {e}"),
+            }),
+        }
+    }
+
+    /// Writes the chunk: object and material if they changed, the vertex
+    /// table of its corners, its faces.
+    fn flush(&mut self) -> Result<(), Error> {
+        if self.chunk.arities.is_empty() {
+            self.chunk.indices.clear();
+            return Ok(());
+        }
+        let code = match self.material.clone() {
+            None => NO_MATERIAL.to_string(),
+            Some(name) => {
+                let code = self.resolver.code(&name).to_string();
+                if self.described.insert(code.clone()) {
+                    if name != code && mog::check_token_name("source", &name).is_err() {
+                        // A name MOG cannot hold as one token: say so in a comment.
+                        let c = format!(" material '{name}' of {} is written as {code}", self.file);
+                        self.emit(self.material_loc.clone(), Record::Comment(c))?;
+                    }
+                    let def = self
+                        .library
+                        .get(&name)
+                        .cloned()
+                        .unwrap_or_else(|| tobj::Material {
+                            name: name.clone(),
+                            ..Default::default()
+                        });
+                    if let Some(mi) = matinfo(&code, &def) {
+                        self.emit(self.material_loc.clone(), Record::MatInfo(mi))?;
+                    }
+                }
+                code
+            }
+        };
+        if self.written_object.as_deref() != Some(self.object.as_str()) {
+            self.written_object = Some(self.object.clone());
+            self.emit(self.object_loc.clone(), Record::Object(self.object.clone()))?;
+        }
+        if self.written_material.as_deref() != Some(code.as_str()) {
+            self.written_material = Some(code.clone());
+            self.emit(self.material_loc.clone(), Record::Material(code))?;
+        }
+        let ch = std::mem::take(&mut self.chunk);
+        let all_n = ch.corners.iter().all(|c| c.2 > 0);
+        let any_n = ch.corners.iter().any(|c| c.2 > 0);
+        let all_t = ch.corners.iter().all(|c| c.1 > 0);
+        let any_t = ch.corners.iter().any(|c| c.1 > 0);
+        self.partial_normals += usize::from(any_n && !all_n);
+        self.partial_uvs += usize::from(any_t && !all_t);
+        let dv = |p: [f64; 3]| glam::DVec3::new(p[0], p[1], p[2]);
+        let vt = Vertices {
+            positions: ch
+                .corners
+                .iter()
+                .map(|c| dv(self.positions[c.0 as usize]))
+                .collect(),
+            normals: all_n.then(|| {
+                ch.corners
+                    .iter()
+                    .map(|c| dv(self.normals[c.2 as usize - 1]))
+                    .collect()
+            }),
+            uvs: all_t.then(|| {
+                ch.corners
+                    .iter()
+                    .map(|c| self.uvs[c.1 as usize - 1])
+                    .collect()
+            }),
+        };
+        let (l0, c0) = ch.lines[0];
+        self.emit(Loc::new(self.file.clone(), l0, c0), Record::Vertices(vt))?;
+        let mut at = 0usize;
+        for (k, &n) in ch.arities.iter().enumerate() {
+            let (l, c) = ch.lines[k];
+            let indices = ch.indices[at..at + n as usize].to_vec();
+            at += n as usize;
+            self.emit(
+                Loc::new(self.file.clone(), l, c),
+                Record::Face(Face { indices }),
+            )?;
+        }
+        // Reuse the buffers: the next chunk allocates nothing new.
+        let mut next = ch;
+        next.corners.clear();
+        next.indices.clear();
+        next.arities.clear();
+        next.lines.clear();
+        next.map.clear();
+        next.generation = next.generation.wrapping_add(1).max(1);
+        if next.generation == 1 {
+            // Wrapped after 4 billion chunks: old stamps could alias.
+            self.stamp.iter_mut().for_each(|s| *s = 0);
+        }
+        self.chunk = next;
+        Ok(())
+    }
+
+    fn finish(mut self) -> Report {
+        let file = self.file.clone();
+        let mut w = std::mem::take(&mut self.warnings);
+        if self.degenerate > 0 {
+            w.push(Warning {
+                kind: "degenerate-face",
+                message: format!(
+                    "{file}: skipped {} face(s) with fewer than 3 vertices",
+                    self.degenerate
+                ),
+            });
+        }
+        if !self.skipped.is_empty() {
+            let what: Vec<String> = self
+                .skipped
+                .iter()
+                .map(|(k, n)| format!("{n} {k} element{}", if *n == 1 { "" } else { "s" }))
+                .collect();
+            w.push(Warning {
+                kind: "no-surface",
+                message: format!(
+                    "{file}: skipped {} (l and p have no surface)",
+                    what.join(" and ")
+                ),
+            });
+        }
+        if self.weights > 0 {
+            w.push(Warning {
+                kind: "vertex-weight",
+                message: format!(
+                    "{file}: ignored the weight w != 1 of {} vertices (w weighs rational curves and surfaces; polygon vertices are x y z)",
+                    self.weights
+                ),
+            });
+        }
+        for (k, n) in &self.unsupported {
+            w.push(Warning {
+                kind: "unsupported",
+                message: format!(
+                    "{file}: ignored {n} statement{} {k}",
+                    if *n == 1 { "" } else { "s" }
+                ),
+            });
+        }
+        if self.libraries_loaded > 0 {
+            for n in &self.used {
+                if !self.library.contains_key(n) {
+                    w.push(Warning {
+                        kind: "undefined-material",
+                        message: format!("{file}: material '{n}' is used but defined in no mtllib; its name is passed on without colours"),
+                    });
+                }
+            }
+        }
+        for (n, what) in [
+            (self.partial_normals, "normals"),
+            (self.partial_uvs, "texture coordinates"),
+        ] {
+            if n > 0 {
+                w.push(Warning {
+                    kind: "partial-attributes",
+                    message: format!("{file}: {n} group(s) give {what} for some face corners but not all; those {what} are dropped"),
+                });
+            }
+        }
+        Report {
+            warnings: w,
+            materials: self.resolver,
+        }
+    }
+}
+
+/// Keeps messages readable when the offending token is huge.
+fn short(t: &str) -> String {
+    if t.chars().count() <= 40 {
+        t.to_string()
+    } else {
+        let s: String = t.chars().take(37).collect();
+        format!("{s}...")
+    }
+}
+
+/// Where relative `mtllib` names of a file at `path` are found.
+pub fn base_dir_of(path: &Path) -> std::path::PathBuf {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => std::path::PathBuf::from("."),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mtllib_names_as_blender_and_tinyobjloader_read_them() {
+        assert_eq!(mtllib_names("a.mtl b.mtl"), ["a.mtl", "b.mtl"]);
+        assert_eq!(
+            mtllib_names("my lib.mtl other.MTL"),
+            ["my lib.mtl", "other.MTL"]
+        );
+        assert_eq!(mtllib_names("my\\ lib x"), ["my lib", "x"]);
+        assert_eq!(mtllib_names("  one.mtl  "), ["one.mtl"]);
+        assert_eq!(mtllib_names("a.mtlx.mtl"), ["a.mtlx.mtl"]);
+        assert!(mtllib_names("   ").is_empty());
+    }
+
+    #[test]
+    fn integers() {
+        assert_eq!(int(b"12"), Some(12));
+        assert_eq!(int(b"-3"), Some(-3));
+        assert_eq!(int(b"+3"), Some(3));
+        assert_eq!(int(b"1x"), None);
+        assert_eq!(int(b"-"), None);
+        assert_eq!(int(b"9999999999999999999999"), None);
+    }
+}

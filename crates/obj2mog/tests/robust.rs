@@ -1,0 +1,205 @@
+//! obj2mog reads real files as the OBJ ecosystem does and never panics:
+//! weights, polylines, several and blank-holding `mtllib` names, a missing
+//! library, standard statements it cannot keep, line continuations, chunked
+//! streaming, and a mutation fuzz test.
+
+use mog::{Located, Record};
+use obj2mog::{convert_text, import, Options};
+use std::path::Path;
+use std::time::Duration;
+
+fn kinds(w: &[mog::import::Warning]) -> Vec<&str> {
+    w.iter().map(|w| w.kind).collect()
+}
+
+fn faces(c: &obj2mog::Conversion) -> Vec<Vec<u32>> {
+    c.records
+        .iter()
+        .filter_map(|l| match &l.record {
+            Record::Face(f) => Some(f.indices.clone()),
+            _ => None,
+        })
+        .collect()
+}
+
+fn positions(c: &obj2mog::Conversion) -> Vec<glam::DVec3> {
+    c.records
+        .iter()
+        .filter_map(|l| match &l.record {
+            Record::Vertices(v) => Some(v.positions.clone()),
+            _ => None,
+        })
+        .flatten()
+        .collect()
+}
+
+#[test]
+fn vertex_weight_is_ignored_and_counted() {
+    let c = convert_text(
+        b"v 1 2 3 1\nv 4 0 0 2\nv 0 4 0 0.5\nf 1 2 3\n",
+        "w.obj",
+        &Options::default(),
+    )
+    .unwrap();
+    // obj2rad's reading: x y z as written, not divided by w.
+    assert_eq!(positions(&c)[1], glam::DVec3::new(4.0, 0.0, 0.0));
+    assert_eq!(kinds(&c.warnings), ["vertex-weight"]);
+    assert!(
+        c.warnings[0].message.contains("of 2 vertices"),
+        "{}",
+        c.warnings[0].message
+    );
+}
+
+#[test]
+fn polylines_and_points_are_counted_never_faces() {
+    let c = convert_text(
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nl 1 2 3\nl 1 2 3 1\np 1 2 3\n",
+        "l.obj",
+        &Options::default(),
+    )
+    .unwrap();
+    assert!(faces(&c).is_empty());
+    assert_eq!(
+        c.warnings[0].message,
+        "l.obj: skipped 2 line elements and 1 point element (l and p have no surface)"
+    );
+}
+
+#[test]
+fn several_mtllibs_and_names_with_blanks() {
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::write(dir.path().join("a.mtl"), "newmtl red\nKd 1 0 0\n").unwrap();
+    std::fs::write(dir.path().join("my lib.mtl"), "newmtl blue\nKd 0 0 1\n").unwrap();
+    std::fs::write(dir.path().join("esc lib.mtl"), "newmtl green\nKd 0 1 0\n").unwrap();
+    let obj = b"mtllib a.mtl my lib.mtl\nmtllib esc\\ lib.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\nf 1 2 3\nusemtl blue\nf 1 2 3\nusemtl green\nf 1 2 3\n";
+    let opts = Options {
+        base_dir: dir.path().to_path_buf(),
+        ..Default::default()
+    };
+    let c = convert_text(obj, "m.obj", &opts).unwrap();
+    assert!(c.warnings.is_empty(), "{:?}", c.warnings);
+    let colours: Vec<[f64; 3]> = c
+        .records
+        .iter()
+        .filter_map(|l| match &l.record {
+            Record::MatInfo(m) => m.colour,
+            _ => None,
+        })
+        .collect();
+    assert_eq!(colours, [[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [0.0, 1.0, 0.0]]);
+}
+
+#[test]
+fn a_missing_library_is_a_warning_and_names_pass_through() {
+    let c = convert_text(
+        b"mtllib gone.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl brick wall\nf 1 2 3\n",
+        "g.obj",
+        &Options::default(),
+    )
+    .unwrap();
+    assert_eq!(kinds(&c.warnings), ["missing-mtl"]);
+    assert!(c
+        .records
+        .iter()
+        .any(|l| l.record == Record::Material("brick_wall".into())));
+}
+
+#[test]
+fn standard_statements_are_counted_other_text_is_an_error() {
+    let text = b"v 0 0 0\nv 1 0 0\nv 0 1 0\ncall other.obj\ncsh echo\nbevel on\nc_interp off\nd_interp off\ntrace_obj t.obj\nshadow_obj s.obj\nvw 1\ncstype bezier\ndeg 3\nf 1 2 3\n";
+    let c = convert_text(text, "s.obj", &Options::default()).unwrap();
+    assert_eq!(faces(&c).len(), 1);
+    assert_eq!(c.warnings.len(), 10, "{:?}", c.warnings);
+    assert!(c.warnings.iter().all(|w| w.kind == "unsupported"));
+    let e = convert_text(b"v 0 0 0\nhello world\n", "s.obj", &Options::default())
+        .err()
+        .unwrap();
+    assert_eq!(e.to_string(), "s.obj:2:1: unknown OBJ statement 'hello'; expected v, vt, vn, f, g, o, usemtl, mtllib, s or a comment");
+}
+
+#[test]
+fn line_continuations_are_joined() {
+    let c = convert_text(
+        b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 \\\n 4 \\\n3\nf 1 2 3\n",
+        "c.obj",
+        &Options::default(),
+    )
+    .unwrap();
+    assert_eq!(faces(&c), [vec![0, 1, 2, 3], vec![0, 1, 3]]);
+    // The face after the continued one is located at its own line.
+    let locs: Vec<String> = c
+        .records
+        .iter()
+        .filter(|l| matches!(l.record, Record::Face(_)))
+        .map(|l| l.loc.to_string())
+        .collect();
+    assert_eq!(locs, ["c.obj:5:1", "c.obj:8:1"]);
+}
+
+#[test]
+fn a_large_group_streams_in_chunks_with_the_same_faces() {
+    let n = obj2mog::stream::CHUNK_FACES + 10;
+    let mut text = String::from("v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\n");
+    for i in 0..n {
+        text.push_str(if i % 2 == 0 { "f 1 2 3\n" } else { "f 2 4 3\n" });
+    }
+    let mut recs: Vec<Located> = Vec::new();
+    import(text.as_bytes(), "big.obj", &Options::default(), &mut recs).unwrap();
+    let tables = recs
+        .iter()
+        .filter(|l| matches!(l.record, Record::Vertices(_)))
+        .count();
+    let nf = recs
+        .iter()
+        .filter(|l| matches!(l.record, Record::Face(_)))
+        .count();
+    assert_eq!((tables, nf), (2, n));
+    // One object and one material record: the chunks continue the group.
+    assert_eq!(
+        recs.iter()
+            .filter(|l| matches!(l.record, Record::Object(_)))
+            .count(),
+        1
+    );
+}
+
+#[test]
+fn every_regression_file_gives_records_or_a_located_error() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/regress");
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if let Err(e) = obj2mog::convert_path(&p, &Options::default()) {
+            assert!(e.to_string().starts_with(&p.display().to_string()), "{e}");
+        }
+    }
+}
+
+#[test]
+fn fuzz_obj() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests");
+    let seeds: Vec<Vec<u8>> = [
+        "data/cornell_box.obj",
+        "data/nonplanar.obj",
+        "data/planar_house.obj",
+        "golden/ngons-normals-uvs/shapes.obj",
+    ]
+    .iter()
+    .map(|f| std::fs::read(root.join(f)).unwrap())
+    .collect();
+    // mtllib names are looked up in an empty directory: no file system
+    // state leaks into the run.
+    let dir = tempfile::tempdir().unwrap();
+    let opts = Options {
+        base_dir: dir.path().to_path_buf(),
+        ..Default::default()
+    };
+    testkit::mutate::fuzz(
+        "obj",
+        &seeds,
+        testkit::mutate::Format::Text,
+        2000,
+        Duration::from_secs(2),
+        |b| import(b, "fuzz.obj", &opts, &mut |_: Located| Ok(())).map(|_| ()),
+    );
+}
