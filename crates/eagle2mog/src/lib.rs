@@ -9,63 +9,104 @@
 //! written: a broken file produces no output at all.
 //!
 //! The format is in `docs/formats/eagle-ascii.md`.
+//!
+//! ```
+//! use mog::{Located, Record};
+//!
+//! let asc = "EAGLE ASCII 1\nMODEL room\nSPHERE\nMATERIAL 00012\nCENTRE 0 0 1\nRADIUS 0.5\nEND\nENDMODEL\n";
+//! let mut recs: Vec<Located> = Vec::new();
+//! eagle2mog::import(asc.as_bytes(), "room.asc", &Default::default(), &mut recs)?;
+//! let sphere = recs.iter().find(|r| matches!(r.record, Record::Sphere(_))).unwrap();
+//! assert_eq!(sphere.loc.to_string(), "room.asc:3:1");
+//!
+//! let bad = asc.replace("RADIUS 0.5", "RADIUS x");
+//! let e = eagle2mog::import(bad.as_bytes(), "room.asc", &Default::default(), &mut recs).unwrap_err();
+//! assert!(e.to_string().starts_with("room.asc:6:8: "), "{e}");
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![warn(missing_docs)]
 
 pub mod parse;
 
 use glam::{DMat3, DMat4, DVec3};
-use mog::{Loc, MatInfo, Record};
+use mog::{Loc, Located, MatInfo, Record};
 use parse::{Element, File, Model, NonSurface, Shape};
 use std::collections::BTreeMap;
 use std::fmt;
-use std::io::BufRead;
+use std::io::{self, BufRead};
 
 /// The material code of an element that has none, nor inherits one from an
 /// INSTANCE: EAGLE's default white.
 pub const DEFAULT_MATERIAL: &str = "00001";
 
-/// A located error in an EAGLE file.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Error {
-    pub loc: Loc,
-    pub message: String,
+/// Why a file cannot be converted; every variant says where.
+#[derive(Debug)]
+pub enum Error {
+    /// The text is wrong at `loc` (or its geometry overflows there).
+    At {
+        /// file:line:col of the offending token or element.
+        loc: Loc,
+        /// What is wrong, and what was expected.
+        message: String,
+    },
+    /// The input could not be read.
+    Read {
+        /// The file.
+        file: String,
+        /// What failed.
+        message: String,
+    },
+    /// The record sink refused a record (the output went away).
+    Sink(io::Error),
 }
 
 impl Error {
+    /// An error at a place in the file.
     pub fn new(loc: Loc, message: impl Into<String>) -> Error {
-        Error {
+        Error::At {
             loc,
             message: message.into(),
+        }
+    }
+
+    /// The location, when the error has one.
+    pub fn loc(&self) -> Option<&Loc> {
+        match self {
+            Error::At { loc, .. } => Some(loc),
+            _ => None,
         }
     }
 }
 
 impl fmt::Display for Error {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}: {}", self.loc, self.message)
+        match self {
+            Error::At { loc, message } => write!(f, "{loc}: {message}"),
+            Error::Read { file, message } => write!(f, "{file}: {message}"),
+            Error::Sink(e) => write!(f, "cannot write: {e}"),
+        }
     }
 }
 
 impl std::error::Error for Error {}
 
-/// A counted, lossy-but-legal event; `kind` is a short stable key for
-/// collapsing repeats.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Warning {
-    pub kind: &'static str,
-    pub message: String,
-}
+pub use mog::import::{Report, Sink, Warning};
 
+/// How to convert.
 #[derive(Debug, Clone, Default)]
 pub struct Options {
     /// Keep sub-models as MOG `define`/`instance` instead of expanding them.
     pub keep_instances: bool,
 }
 
-/// The result of a conversion: the records to write (header first) and the
-/// warnings met on the way.
+/// A conversion in memory, records without their locations (the shape
+/// simple callers want; [`import`] gives located records).
 #[derive(Debug, Clone, Default)]
 pub struct Conversion {
+    /// Every record, header first.
     pub records: Vec<Record>,
+    /// Counted warnings.
     pub warnings: Vec<Warning>,
 }
 
@@ -80,7 +121,29 @@ pub const MAX_PLACED_ELEMENTS: u64 = 10_000_000;
 /// instance names, and expansion recurses once per level.
 pub const MAX_NESTING: u32 = 256;
 
-/// Reads an EAGLE ASCII file and converts it to MOG records.
+/// Reads an EAGLE ASCII file and sends its MOG records, each with the
+/// location of the element it came from, to `sink`. The whole file is read
+/// and converted first (an EAGLE model is small), so a broken file sends
+/// nothing.
+pub fn import(
+    input: impl BufRead,
+    file_name: &str,
+    opts: &Options,
+    sink: &mut dyn Sink,
+) -> Result<Report, Error> {
+    let file = parse::parse(input, file_name)?;
+    check_expansion(&file)?;
+    let (records, warnings) = convert_located(&file, file_name, opts)?;
+    for r in records {
+        sink.record(r).map_err(Error::Sink)?;
+    }
+    Ok(Report {
+        warnings,
+        ..Default::default()
+    })
+}
+
+/// [`import`] into memory, without locations.
 pub fn convert(input: impl BufRead, file_name: &str, opts: &Options) -> Result<Conversion, Error> {
     let file = parse::parse(input, file_name)?;
     check_expansion(&file)?;
@@ -136,8 +199,23 @@ pub fn check_expansion(file: &File) -> Result<(), Error> {
 /// placement or extrusion leaves the range of f64 (`PT 1e308 0 0` extruded
 /// by `1e308 0 0`, `SCALE 1e300` of a 1e300 sphere).
 pub fn convert_file(file: &File, file_name: &str, opts: &Options) -> Result<Conversion, Error> {
+    let (records, warnings) = convert_located(file, file_name, opts)?;
+    Ok(Conversion {
+        records: records.into_iter().map(|l| l.record).collect(),
+        warnings,
+    })
+}
+
+/// [`convert_file`] with every record's location: the element it came from
+/// (header records: the file, line 0).
+pub fn convert_located(
+    file: &File,
+    file_name: &str,
+    opts: &Options,
+) -> Result<(Vec<Located>, Vec<Warning>), Error> {
     let mut c = Converter {
         file,
+        loc: Loc::new(file_name, 0, 0),
         out: Vec::new(),
         warnings: Vec::new(),
         object: None,
@@ -145,10 +223,10 @@ pub fn convert_file(file: &File, file_name: &str, opts: &Options) -> Result<Conv
         error: None,
     };
     let h = &file.header;
-    c.out.push(Record::Units(h.units.unwrap_or_default()));
-    c.out.push(Record::Up(h.up.unwrap_or_default()));
-    c.out.push(Record::North(h.north.unwrap_or(0.0)));
-    c.out.push(Record::Origin(h.origin.unwrap_or(DVec3::ZERO)));
+    c.push(Record::Units(h.units.unwrap_or_default()));
+    c.push(Record::Up(h.up.unwrap_or_default()));
+    c.push(Record::North(h.north.unwrap_or(0.0)));
+    c.push(Record::Origin(h.origin.unwrap_or(DVec3::ZERO)));
     c.matinfos();
     if opts.keep_instances {
         for m in &file.submodels {
@@ -168,18 +246,17 @@ pub fn convert_file(file: &File, file_name: &str, opts: &Options) -> Result<Conv
     }
     c.non_surface_warning(file_name);
     debug_assert!(
-        c.out.iter().all(|r| r.validate().is_ok()),
+        c.out.iter().all(|r| r.record.validate().is_ok()),
         "the reader's checks and `checked` make every record valid"
     );
-    Ok(Conversion {
-        records: c.out,
-        warnings: c.warnings,
-    })
+    Ok((c.out, c.warnings))
 }
 
 struct Converter<'f> {
     file: &'f File,
-    out: Vec<Record>,
+    /// The location records pushed now get: the element being converted.
+    loc: Loc,
+    out: Vec<Located>,
     warnings: Vec<Warning>,
     /// Current object and material context, to write each only when it changes.
     object: Option<String>,
@@ -266,8 +343,11 @@ impl<'f> Converter<'f> {
             }
         }
         for code in order {
-            self.out
-                .push(Record::MatInfo(seen.remove(&code).expect("recorded").0));
+            let (mi, loc) = seen.remove(&code).expect("recorded");
+            self.out.push(Located {
+                loc,
+                record: Record::MatInfo(mi),
+            });
         }
     }
 
@@ -290,17 +370,24 @@ impl<'f> Converter<'f> {
         }
     }
 
+    fn push(&mut self, record: Record) {
+        self.out.push(Located {
+            loc: self.loc.clone(),
+            record,
+        });
+    }
+
     fn set_object(&mut self, name: &str) {
         if self.object.as_deref() != Some(name) {
             self.object = Some(name.to_string());
-            self.out.push(Record::Object(name.to_string()));
+            self.push(Record::Object(name.to_string()));
         }
     }
 
     fn set_material(&mut self, code: &str) {
         if self.material.as_deref() != Some(code) {
             self.material = Some(code.to_string());
-            self.out.push(Record::Material(code.to_string()));
+            self.push(Record::Material(code.to_string()));
         }
     }
 
@@ -310,6 +397,7 @@ impl<'f> Converter<'f> {
     fn expand(&mut self, model: &'f Model, to_world: &DMat4, path: &str, inherited: &str) {
         for e in &model.elements {
             let material = e.attrs.material.as_deref().unwrap_or(inherited);
+            self.loc = e.loc.clone();
             match &e.shape {
                 Shape::NonSurface(_) => {}
                 Shape::Instance {
@@ -331,7 +419,9 @@ impl<'f> Converter<'f> {
                     };
                     self.set_object(&name);
                     self.set_material(material);
-                    self.out.extend(recs);
+                    for r in recs {
+                        self.push(r);
+                    }
                 }
             }
         }
@@ -341,7 +431,8 @@ impl<'f> Converter<'f> {
     /// first, before any `material` record, so that (as MOG defines) they take
     /// the material in force at each `instance`: EAGLE's inheritance.
     fn definition(&mut self, m: &'f Model) {
-        self.out.push(Record::Define(m.name.clone()));
+        self.loc = m.loc.clone();
+        self.push(Record::Define(m.name.clone()));
         self.object = None;
         self.material = None;
         let (plain, coded): (Vec<&Element>, Vec<&Element>) =
@@ -349,13 +440,15 @@ impl<'f> Converter<'f> {
         for e in plain.into_iter().chain(coded) {
             self.kept_element(e, &m.name);
         }
-        self.out.push(Record::EndDef);
+        self.loc = m.loc.clone();
+        self.push(Record::EndDef);
         self.object = None;
         self.material = None;
     }
 
     fn model_kept(&mut self, m: &'f Model, path: &str) {
         for e in &m.elements {
+            self.loc = e.loc.clone();
             if e.attrs.material.is_none() {
                 self.set_material(DEFAULT_MATERIAL);
             }
@@ -364,6 +457,7 @@ impl<'f> Converter<'f> {
     }
 
     fn kept_element(&mut self, e: &'f Element, path: &str) {
+        self.loc = e.loc.clone();
         if let Some(code) = &e.attrs.material {
             if !matches!(e.shape, Shape::NonSurface(_)) {
                 self.set_material(code);
@@ -379,7 +473,9 @@ impl<'f> Converter<'f> {
                 let rec = Record::Instance(mog::Instance::from_dmat4(model.clone(), transform));
                 if let Some(recs) = self.checked(vec![rec], e) {
                     self.set_object(&name);
-                    self.out.extend(recs);
+                    for r in recs {
+                        self.push(r);
+                    }
                 }
             }
             shape => {
@@ -390,7 +486,9 @@ impl<'f> Converter<'f> {
                 self.set_object(&name);
                 let recs = surfaces(shape, &DMat4::IDENTITY, &e.loc, &mut self.warnings);
                 if let Some(recs) = self.checked(recs, e) {
-                    self.out.extend(recs);
+                    for r in recs {
+                        self.push(r);
+                    }
                 }
             }
         }
@@ -614,7 +712,9 @@ fn surfaces(shape: &Shape, t: &DMat4, loc: &Loc, warnings: &mut Vec<Warning>) ->
 /// A face with holes, as plain loops.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Loops {
+    /// Outer loop.
     pub outer: Vec<DVec3>,
+    /// Hole loops.
     pub holes: Vec<Vec<DVec3>>,
 }
 

@@ -49,21 +49,25 @@ fn run(args: &Args) -> Result<(), Failure> {
     let opts = eagle2mog::Options {
         keep_instances: args.keep_instances,
     };
-    let conv =
-        eagle2mog::convert(input, &name, &opts).map_err(|e| Failure::Input(e.to_string()))?;
+    let mut recs: Vec<mog::Located> = Vec::new();
+    let report = eagle2mog::import(input, &name, &opts, &mut recs)
+        .map_err(|e| Failure::Input(e.to_string()))?;
     // Check every record before the first byte goes out: a record the
     // writer would refuse must not leave half a stream on standard output.
-    if let Some(m) = conv.records.iter().find_map(|r| r.validate().err()) {
-        return Err(Failure::Input(format!("{name}: cannot write MOG: {m}")));
+    if let Some((l, m)) = recs
+        .iter()
+        .find_map(|r| r.record.validate().err().map(|m| (&r.loc, m)))
+    {
+        return Err(Failure::Input(format!("{l}: cannot write MOG: {m}")));
     }
     let mut warnings = Warnings::new(PROG, args.strict);
-    for w in &conv.warnings {
+    for w in &report.warnings {
         warnings.warn(w.kind, &w.message)?;
     }
     let out = Output::create(args.output.as_deref())?;
     let mut w = mog::write::Writer::new(out, &cliutil::provenance_line(PROG))?;
-    for r in &conv.records {
-        w.write(r)?;
+    for r in &recs {
+        w.write(&r.record)?;
     }
     w.finish()?;
     warnings.summarize();

@@ -17,74 +17,120 @@ pub const MAGIC: &str = "EAGLE ASCII 1";
 /// Attributes every element may carry.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Attrs {
+    /// `NAME`: names the element in `object` paths.
     pub name: Option<String>,
+    /// `MATERIAL`: the material code; `None` inherits.
     pub material: Option<String>,
+    /// `COLOUR r g b`, 0..1.
     pub colour: Option<[f64; 3]>,
+    /// `EDGECOLOUR r g b`, 0..1.
     pub edge_colour: Option<[f64; 3]>,
 }
 
 /// The geometry of one element, in the coordinates of its model.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Shape {
+    /// A planar face with punched holes.
     Face {
+        /// Outer loop.
         outer: Vec<DVec3>,
+        /// Hole loops.
         holes: Vec<Vec<DVec3>>,
     },
+    /// A face extruded along a vector.
     Solid {
+        /// Outer loop of the base.
         outer: Vec<DVec3>,
+        /// Hole loops of the base.
         holes: Vec<Vec<DVec3>>,
+        /// The extrusion.
         extrude: DVec3,
     },
+    /// A pipe.
     Cylinder {
+        /// Axis start.
         from: DVec3,
+        /// Axis end.
         to: DVec3,
+        /// Radius.
         radius: f64,
+        /// Closed by end discs.
         capped: bool,
     },
+    /// A frustum.
     Reducer {
+        /// Axis start.
         from: DVec3,
+        /// Axis end.
         to: DVec3,
+        /// Radius at `from`.
         r0: f64,
+        /// Radius at `to`.
         r1: f64,
+        /// Closed by end discs.
         capped: bool,
     },
+    /// A sphere.
     Sphere {
+        /// Centre.
         centre: DVec3,
+        /// Radius.
         radius: f64,
     },
+    /// A curved pipe.
     Torus {
+        /// Centre of the bend.
         centre: DVec3,
+        /// Axis of the bend.
         axis: DVec3,
+        /// Direction from the centre to the pipe's start.
         start: DVec3,
+        /// Bend radius.
         bend: f64,
+        /// Pipe radius.
         radius: f64,
+        /// Sweep, degrees.
         sweep: f64,
+        /// Closed by end discs.
         capped: bool,
     },
+    /// A disc or ring.
     Disc {
+        /// Centre.
         centre: DVec3,
+        /// Facing direction.
         normal: DVec3,
+        /// Outer radius.
         radius: f64,
+        /// Inner radius (0: a full disc).
         inner: f64,
     },
     /// A placed sub-model: `transform` maps sub-model coordinates to this model's.
     Instance {
+        /// The sub-model's name.
         model: String,
+        /// Sub-model to this model's coordinates.
         transform: DMat4,
     },
     /// A line, arc, circle or annotation: read and checked, but it has no surface.
     NonSurface(NonSurface),
 }
 
+/// Elements without a surface.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
 pub enum NonSurface {
+    /// LINE
     Line,
+    /// ARC
     Arc,
+    /// CIRCLE
     Circle,
+    /// TEXT (annotation)
     Text,
 }
 
 impl NonSurface {
+    /// `n` of them in words: "2 lines".
     pub fn plural(self, n: usize) -> String {
         let w = match self {
             NonSurface::Line => "line",
@@ -96,36 +142,49 @@ impl NonSurface {
     }
 }
 
+/// One element of a model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Element {
+    /// Where it starts in the file.
     pub loc: Loc,
+    /// Its attributes.
     pub attrs: Attrs,
+    /// Its geometry.
     pub shape: Shape,
 }
 
 /// A sub-model definition or the top model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Model {
+    /// Where it starts in the file.
     pub loc: Loc,
+    /// Its name.
     pub name: String,
+    /// Its elements in file order.
     pub elements: Vec<Element>,
 }
 
 /// Header settings as the file gave them (`None`: the file said nothing).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct HeaderIn {
+    /// UNITS
     pub units: Option<Units>,
+    /// UP
     pub up: Option<UpAxis>,
+    /// NORTH, degrees
     pub north: Option<f64>,
+    /// ORIGIN
     pub origin: Option<DVec3>,
 }
 
 /// A whole EAGLE ASCII file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct File {
+    /// The header.
     pub header: HeaderIn,
     /// Sub-model definitions in file order; each may use only earlier ones.
     pub submodels: Vec<Model>,
+    /// The top model.
     pub model: Model,
 }
 
@@ -174,9 +233,10 @@ struct Parser<'a> {
 pub fn parse(mut input: impl BufRead, file_name: &str) -> Result<File, Error> {
     let file: Arc<str> = file_name.into();
     let mut bytes = Vec::new();
-    input
-        .read_to_end(&mut bytes)
-        .map_err(|e| Error::new(Loc::new(file.clone(), 0, 0), format!("cannot read: {e}")))?;
+    input.read_to_end(&mut bytes).map_err(|e| Error::Read {
+        file: file_name.to_string(),
+        message: format!("cannot read: {e}"),
+    })?;
     let text = String::from_utf8(bytes).map_err(|e| {
         let good = &e.as_bytes()[..e.utf8_error().valid_up_to()];
         let line = good.iter().filter(|&&b| b == b'\n').count() as u32 + 1;
