@@ -41,7 +41,14 @@ struct Compiler<'s> {
     funcs: Vec<FnCode>,
     locs: Vec<Loc>,
     warnings: Vec<Warning>,
+    /// Definitions being compiled inside each other (x uses y uses z ...).
+    chain: u32,
 }
+
+/// Longest chain of definitions using each other that is compiled: the
+/// compiler recurses once per link, and the evaluator would refuse deeper
+/// nesting anyway (its limit is 200 calls and variables).
+const MAX_CHAIN: u32 = 200;
 
 impl Session {
     /// Compile the given entries (from [`Session::parse_expr`] and
@@ -80,6 +87,7 @@ impl Session {
             funcs: Vec::new(),
             locs: Vec::new(),
             warnings: Vec::new(),
+            chain: 0,
         };
         let mut codes = Vec::with_capacity(entries.len());
         for e in entries {
@@ -150,7 +158,19 @@ impl Compiler<'_> {
         });
         self.fn_slot.insert(sym, slot);
         self.fn_in_progress.insert(slot);
-        let body = self.expr(&def.body);
+        self.chain += 1;
+        let body = if self.chain > MAX_CHAIN {
+            Err(Error::new(
+                None,
+                format!(
+                    "definitions nested deeper than {MAX_CHAIN} levels (function '{}')",
+                    s.written
+                ),
+            ))
+        } else {
+            self.expr(&def.body)
+        };
+        self.chain -= 1;
         self.fn_in_progress.remove(&slot);
         self.funcs[slot as usize].body = body?;
         Ok(slot)
@@ -182,7 +202,16 @@ impl Compiler<'_> {
             ));
         };
         self.in_progress.insert(sym);
-        let body = self.expr(&def.body);
+        self.chain += 1;
+        let body = if self.chain > MAX_CHAIN {
+            Err(Error::new(
+                Some(loc.clone()),
+                format!("definitions nested deeper than {MAX_CHAIN} levels (variable '{name}')"),
+            ))
+        } else {
+            self.expr(&def.body)
+        };
+        self.chain -= 1;
         self.in_progress.remove(&sym);
         let body = body?;
         if let Some(&slot) = self.var_slot.get(&sym) {

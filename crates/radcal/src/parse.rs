@@ -82,7 +82,23 @@ pub(crate) struct Parser<'a> {
     /// Offsets added to reported positions (an expression inside a scene
     /// file's string argument reports the primitive's place).
     base: Option<Loc>,
+    /// Open recursions of the expression grammar (parentheses, call
+    /// arguments, unary minus, `^`).
+    nest: u32,
+    /// Depth of the expression tree last returned by an `e*` function.
+    depth: u32,
 }
+
+/// Deepest expression accepted, in grammar recursion and in tree depth: the
+/// parser, the compiler and the evaluator all recurse over the tree, so a
+/// hostile `((((...))))` or `1+1+...+1` of 100 000 levels would overflow
+/// the stack. Real `.cal` expressions nest a few tens of levels.
+pub(crate) const MAX_EXPR_DEPTH: u32 = 256;
+
+/// Deepest grammar recursion (parentheses, arguments, unary minus, `^`)
+/// accepted: each level is five parser frames, so this is what keeps a
+/// debug build on a 2 MB thread stack.
+pub(crate) const MAX_NEST: u32 = 100;
 
 fn is_id(c: u8) -> bool {
     c.is_ascii_alphanumeric() || c == b'_' || c == b'.' || c == b'`'
@@ -103,6 +119,8 @@ impl<'a> Parser<'a> {
             next_col: 1,
             params: Vec::new(),
             base,
+            nest: 0,
+            depth: 0,
         };
         p.scan()?;
         Ok(p)
@@ -360,24 +378,53 @@ impl<'a> Parser<'a> {
         Ok(e)
     }
 
+    /// One grammar recursion deeper; an error past [`MAX_EXPR_DEPTH`].
+    fn enter(&mut self) -> Result<(), Error> {
+        self.nest += 1;
+        if self.nest > MAX_NEST {
+            return self.err(format!(
+                "expression nested deeper than {MAX_NEST} levels of parentheses, arguments and powers"
+            ));
+        }
+        Ok(())
+    }
+
+    /// Records the depth of a node whose children have depths `a` and `b`;
+    /// an error past [`MAX_EXPR_DEPTH`].
+    fn node(&mut self, a: u32, b: u32) -> Result<(), Error> {
+        self.depth = a.max(b) + 1;
+        if self.depth > MAX_EXPR_DEPTH {
+            return self.err(format!(
+                "expression nested deeper than {MAX_EXPR_DEPTH} levels"
+            ));
+        }
+        Ok(())
+    }
+
     fn e1(&mut self, r: &mut dyn Resolver) -> Result<Expr, Error> {
+        self.enter()?;
         let mut a = self.e2(r)?;
         while let Some(c @ (b'+' | b'-')) = self.next {
+            let da = self.depth;
             let loc = self.loc();
             self.scan()?;
             let b = self.e2(r)?;
+            self.node(da, self.depth)?;
             let op = if c == b'+' { Op::Add } else { Op::Sub };
             a = Expr::Bin(op, Box::new(a), Box::new(b), loc);
         }
+        self.nest -= 1;
         Ok(a)
     }
 
     fn e2(&mut self, r: &mut dyn Resolver) -> Result<Expr, Error> {
         let mut a = self.e3(r)?;
         while let Some(c @ (b'*' | b'/')) = self.next {
+            let da = self.depth;
             let loc = self.loc();
             self.scan()?;
             let b = self.e3(r)?;
+            self.node(da, self.depth)?;
             let op = if c == b'*' { Op::Mul } else { Op::Div };
             a = Expr::Bin(op, Box::new(a), Box::new(b), loc);
         }
@@ -389,9 +436,13 @@ impl<'a> Parser<'a> {
         if self.next != Some(b'^') {
             return Ok(a);
         }
+        let da = self.depth;
         let loc = self.loc();
         self.scan()?;
+        self.enter()?;
         let b = self.e3(r)?;
+        self.nest -= 1;
+        self.node(da, self.depth)?;
         Ok(Expr::Bin(Op::Pow, Box::new(a), Box::new(b), loc))
     }
 
@@ -399,7 +450,9 @@ impl<'a> Parser<'a> {
         match self.next {
             Some(b'-') => {
                 self.scan()?;
-                Ok(match self.e5(r)? {
+                let e = self.e5(r)?;
+                self.node(self.depth, 0)?;
+                Ok(match e {
                     Expr::Num(v) => Expr::Num(-v),
                     Expr::Neg(e) => *e,
                     e => Expr::Neg(Box::new(e)),
@@ -415,6 +468,9 @@ impl<'a> Parser<'a> {
 
     fn e5(&mut self, r: &mut dyn Resolver) -> Result<Expr, Error> {
         let loc = self.loc();
+        // Leaves have depth 1; '(' keeps its contents' depth; a call is one
+        // more than its deepest argument.
+        self.depth = 1;
         match self.next {
             Some(b'(') => {
                 self.scan()?;
@@ -451,23 +507,31 @@ impl<'a> Parser<'a> {
                         None => Callee::Sym(r.resolve(&name)),
                     };
                     let mut args = Vec::new();
+                    let mut deepest = 0;
                     loop {
                         self.scan()?;
                         args.push(self.e1(r)?);
+                        deepest = deepest.max(self.depth);
                         if self.next != Some(b',') {
                             break;
                         }
                     }
                     self.expect(b')', &format!("to close the arguments of '{name}'"))?;
+                    self.node(deepest, 0)?;
                     Ok(Expr::Call(callee, args, loc))
                 } else {
+                    self.depth = 1;
                     Ok(match param {
                         Some(i) => Expr::Param(i),
                         None => Expr::Name(r.resolve(&name), loc),
                     })
                 }
             }
-            Some(b'0'..=b'9' | b'.') => Ok(Expr::Num(self.number()?)),
+            Some(b'0'..=b'9' | b'.') => {
+                let v = self.number()?;
+                self.depth = 1;
+                Ok(Expr::Num(v))
+            }
             _ => self.err(format!(
                 "expected a number, name or '(', found {}",
                 self.found()

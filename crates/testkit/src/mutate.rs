@@ -158,7 +158,18 @@ fn looks_numeric(t: &[u8]) -> bool {
 fn text_edit(s: &[u8], rng: &mut Rng) -> Vec<u8> {
     let toks = tokens(s);
     let ls = lines(s);
-    match rng.below(12) {
+    match rng.below(13) {
+        12 if !toks.is_empty() => {
+            // A token nested deep in brackets: recursive-descent parsers
+            // must bound their depth.
+            let d = *rng.pick(&[64usize, 1000, 100_000]);
+            let (open, close) = *rng.pick(&[("(", ")"), ("-(", ")"), ("[", "]"), ("{", "}"), ("f(", ")")]);
+            let (a, b) = *rng.pick(&toks);
+            let mut with = open.repeat(d).into_bytes();
+            with.extend_from_slice(&s[a..b]);
+            with.extend_from_slice(close.repeat(d).as_bytes());
+            splice(s, (a, b), &with)
+        }
         0 if !s.is_empty() => {
             let mut v = s.to_vec();
             let i = rng.below(v.len());
