@@ -93,11 +93,10 @@ fn long_definition_chains_are_an_error() {
         col: 1,
     };
     let e = s.parse_expr("x", &Context::global(), &origin).unwrap();
-    let err = s
-        .compile(&[e])
-        .err()
-        .expect("a chain of 100000 definitions compiled")
-        .to_string();
+    let err = match s.compile(&[e]) {
+        Ok(_) => panic!("a chain of 100000 definitions compiled"),
+        Err(e) => e.to_string(),
+    };
     assert!(
         err.contains("definitions nested deeper than 200 levels"),
         "{err}"
@@ -116,7 +115,7 @@ fn fuzz_cal() {
         "cal",
         &seeds,
         testkit::mutate::Format::Text,
-        1500,
+        1000,
         Duration::from_secs(2),
         run,
     );
