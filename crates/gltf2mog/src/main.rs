@@ -13,6 +13,10 @@ use std::path::PathBuf;
 /// counted. Materials keep their names (through --map, or made safe for
 /// Radiance) and their PBR base colour, metallic and roughness as `matinfo`.
 /// Cameras become `# view NAME <Radiance view options>` comment lines.
+/// Zero-area triangles are counted in a warning. Every index, type, stride
+/// and byte range is checked first: a broken file is one error naming its
+/// JSON path (`meshes[0].primitives[0].attributes.POSITION`), and writes
+/// nothing.
 #[derive(Parser, Debug)]
 #[command(
     name = "gltf2mog",
