@@ -328,9 +328,10 @@ pub struct Doc {
 
 /// Most elements an accessor without a bufferView (all zeros, or a sparse
 /// overlay on zeros) may declare. Such an accessor costs memory the file does
-/// not hold, so a hostile `count` of 10^9 would allocate gigabytes; sixteen
-/// million vertices is far beyond any one primitive of a real model.
-pub const MAX_UNBACKED_COUNT: u64 = 1 << 24;
+/// not hold, so a hostile `count` of 10^9 would allocate gigabytes; four
+/// million elements (about 100 MB as f64 VEC3) is far beyond any one
+/// primitive of a real model read this way.
+pub const MAX_UNBACKED_COUNT: u64 = 1 << 22;
 
 /// Checks and types the document. `glb_bin` is the length of a GLB's binary
 /// chunk, if there is one (the buffer without `uri`).
