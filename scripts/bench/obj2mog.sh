@@ -92,7 +92,7 @@ for copies in 1 "$COPIES"; do
     RW=$1 RC=$4
     row "obj2rad (Radiance), $NTRI triangles" "$1" "$4" "$2" "$3"
     SUMMARY="$SUMMARY$(awk -v n="$NTRI" -v pw="$PW" -v rw="$RW" -v pc="$PC" -v rc="$RC" \
-        'BEGIN { printf "%d triangles: obj2rad / pipeline %.1fx in wall time, %.1fx in CPU time.\\n", n, rw / pw, rc / pc }')
+        'BEGIN { printf "%d triangles: obj2rad / pipeline %.1fx in wall time, %.1fx in CPU time.", n, rw / pw, rc / pc }')
 "
     rm -f "$WORK"/*.out
 done

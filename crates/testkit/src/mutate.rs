@@ -163,7 +163,8 @@ fn text_edit(s: &[u8], rng: &mut Rng) -> Vec<u8> {
             // A token nested deep in brackets: recursive-descent parsers
             // must bound their depth.
             let d = *rng.pick(&[64usize, 1000, 100_000]);
-            let (open, close) = *rng.pick(&[("(", ")"), ("-(", ")"), ("[", "]"), ("{", "}"), ("f(", ")")]);
+            let (open, close) =
+                *rng.pick(&[("(", ")"), ("-(", ")"), ("[", "]"), ("{", "}"), ("f(", ")")]);
             let (a, b) = *rng.pick(&toks);
             let mut with = open.repeat(d).into_bytes();
             with.extend_from_slice(&s[a..b]);
@@ -395,10 +396,13 @@ fn json_edit(s: &[u8], rng: &mut Rng) -> Vec<u8> {
             }
             splice(s, (st, en), b"")
         }
-        6 if kind == b'[' => {
+        6 if kind == b'[' && k + 1 < toks.len() => {
             // An array of many copies of its first element.
+            if toks[k + 1].2 == b']' {
+                return s.to_vec();
+            }
             let inner = value_span(&toks, k + 1);
-            if inner.0 >= span.1 || toks.get(k + 1).is_some_and(|t| t.2 == b']') {
+            if inner.0 >= span.1 || inner.1 > s.len() {
                 return s.to_vec();
             }
             let el = std::str::from_utf8(&s[inner.0..inner.1]).unwrap_or("0");
@@ -633,6 +637,29 @@ mod tests {
             changed += usize::from(a != seed);
         }
         assert!(changed > 400, "only {changed} of 500 mutants differ");
+    }
+
+    #[test]
+    fn the_mutator_survives_its_own_mutants() {
+        // Chained: each mutant is the next seed, so odd shapes (a lone
+        // '[' at the end, an open string) are met quickly.
+        for (seed, format) in [
+            (&b"[1,[2,{\"a\":["[..], Format::Json),
+            (b"[", Format::Json),
+            (b"\"\\", Format::Json),
+            (b"", Format::Text),
+            (b"v 1 2 3\nf 1 2 3", Format::Text),
+            (b"glTF\x02\0\0\0\x18\0\0\0\x04\0\0\0JSON{}  ", Format::Glb),
+        ] {
+            let mut rng = Rng::new(11);
+            let mut s = seed.to_vec();
+            for _ in 0..3000 {
+                s = mutate(&s, format, &mut rng, 512);
+                if s.is_empty() {
+                    s = seed.to_vec();
+                }
+            }
+        }
     }
 
     #[test]
