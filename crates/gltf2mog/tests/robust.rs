@@ -133,21 +133,16 @@ fn quick(what: &str, t: Instant) {
 
 #[test]
 fn huge_claims_fail_fast_without_allocating_them() {
-    let t = Instant::now();
-    let e = error_of("huge-count-and-length.gltf");
-    assert!(
-        e.contains("bufferViews[0]: bytes 0..4294967196 lie outside buffer 0")
-            || e.contains("accessors[0]"),
-        "{e}"
-    );
-    quick("4 GB byteLength", t);
-    let t = Instant::now();
-    let e = error_of("huge-count-without-view.gltf");
-    assert!(
-        e.contains("accessors[0].count: 1000000000 elements without a bufferView"),
-        "{e}"
-    );
-    quick("10^9 count", t);
+    for (file, want) in [
+        ("huge-count-and-length.gltf", "accessors[0]: 1000000000 elements of 12 bytes from byte 0 need 12000000000 bytes, but bufferView 0 has 4294967196"),
+        ("huge-byte-length.gltf", "buffers[0].byteLength: buffer 0 holds 44 bytes but declares 4294967296; the file or its buffer is truncated"),
+        ("huge-count-without-view.gltf", "accessors[0].count: 1000000000 elements without a bufferView (all zeros) are more than the limit of 4194304"),
+    ] {
+        let t = Instant::now();
+        let e = error_of(file);
+        quick(file, t);
+        assert_eq!(e, format!("{}: {want}", shown(file)));
+    }
 }
 
 #[test]
