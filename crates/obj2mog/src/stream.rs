@@ -299,6 +299,10 @@ pub fn import(
         lno += 1;
         let first_line = lno;
         let mut line = trim_eol(&buf);
+        if lno == 1 {
+            // A UTF-8 byte order mark (some Windows exporters write one).
+            line = line.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(line);
+        }
         // `\` at the end of a line continues the statement on the next.
         if line.last() == Some(&b'\\') {
             joined.clear();

@@ -119,6 +119,17 @@ fn standard_statements_are_counted_other_text_is_an_error() {
 }
 
 #[test]
+fn a_byte_order_mark_and_crlf_are_read() {
+    let c = convert_text(
+        b"\xEF\xBB\xBFv 0 0 0\r\nv 1 0 0\r\nv 0 1 0\r\nf 1 2 3\r\n",
+        "b.obj",
+        &Options::default(),
+    )
+    .unwrap();
+    assert_eq!(faces(&c), [vec![0, 1, 2]]);
+}
+
+#[test]
 fn line_continuations_are_joined() {
     let c = convert_text(
         b"v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nf 1 2 \\\n 4 \\\n3\nf 1 2 3\n",
