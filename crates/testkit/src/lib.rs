@@ -21,6 +21,8 @@
 
 #![warn(missing_docs)]
 
+pub mod mutate;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
