@@ -18,7 +18,7 @@ pub fn to_json(o: &Options) -> Value {
         Background::SkyMap(n) => ("skymap", Value::Null, json!(n)),
     };
     json!({
-        "files": {"model": o.model, "name": o.name, "materials": o.materials},
+        "files": {"model": o.model, "name": o.name, "materials": o.materials, "material_map": o.material_map},
         "image": {"xres": o.xres, "yres": o.yres, "exposure": o.exposure, "indirect": o.indirect},
         "daylight": {
             "use_daylight": o.use_daylight, "sun": o.sun, "use_today": o.use_today,

@@ -195,7 +195,7 @@ pub fn model_bbox(
             ),
         })
     })?;
-    let (mog, _) = stages::import(&bytes, &path, format)?;
+    let (mog, _) = stages::import(&bytes, &path, format, None)?;
     let info = mog::info::info(mog::read::Reader::new(&mog[..], model)).map_err(|e| {
         run::RunError::Stage(stages::StageError {
             stage: "import",

@@ -296,6 +296,9 @@ pub struct Options {
     pub model: Option<String>,
     /// `files.name`: the stem of every output (default: the model's stem).
     pub name: Option<String>,
+    /// `files.material_map`: for OBJ and glTF models, a map of their
+    /// material names to library codes (`docs/formats/material-map.md`).
+    pub material_map: Option<String>,
     /// `files.materials`: the project's own material files (Radiance
     /// definitions), read before the library, so they override it.
     pub materials: Vec<String>,
@@ -376,6 +379,7 @@ impl Default for Options {
             model: None,
             name: None,
             materials: Vec::new(),
+            material_map: None,
             xres: 192,
             yres: 144,
             exposure: 1.0,
@@ -421,7 +425,7 @@ const TABLES: [&str; 8] = [
     "view",
     "report",
 ];
-const FILES_KEYS: [&str; 3] = ["model", "name", "materials"];
+const FILES_KEYS: [&str; 4] = ["model", "name", "materials", "material_map"];
 const IMAGE_KEYS: [&str; 4] = ["xres", "yres", "exposure", "indirect"];
 const DAYLIGHT_KEYS: [&str; 14] = [
     "use_daylight",
@@ -794,6 +798,7 @@ pub fn parse(src: &str, file: &str) -> Result<Options, OptionsError> {
         s.check_keys(&FILES_KEYS)?;
         o.model = s.string("model")?.map(|x| x.0);
         o.materials = s.strings("materials")?.unwrap_or_default();
+        o.material_map = s.string("material_map")?.map(|x| x.0);
         if let Some((name, span)) = s.string("name")? {
             if name.is_empty()
                 || !name
@@ -1165,6 +1170,11 @@ impl Options {
                 .collect::<Vec<_>>()
                 .join(", ")
         ));
+        s.push_str("# OBJ and glTF: their material names to library codes (NAME CODE per line, * for the rest)\n");
+        match &self.material_map {
+            Some(m) => s.push_str(&format!("material_map = {}\n", toml_string(m))),
+            None => s.push_str("# material_map = \"materials.map\"\n"),
+        }
         s.push_str("# stem of every output file (default: the model's file stem)\n");
         match &self.name {
             Some(n) => s.push_str(&format!("name = {}\n", toml_string(n))),
@@ -1377,6 +1387,7 @@ mod tests {
             bbox: Some(([-0.23, -0.03, 0.0], [10.0, 8.03, 4.2])),
             background: Background::SkyMap("overcast".into()),
             report_bounces: 5,
+            material_map: Some("names.map".into()),
             grid_spacing: 0.25,
             workplane_height: 0.7,
             ..Options::default()

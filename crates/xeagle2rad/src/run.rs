@@ -288,6 +288,13 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
         let inputs = vec![
             Input::bytes(format!("model {model_rel}"), &bytes),
             group_input("options [misc] conversion", o.conversion_options.clone()),
+            group_input(
+                "options [files] material_map",
+                format!(
+                    "{:?}",
+                    o.material_map.as_ref().map(|m| fs::read(dir.join(m)).ok())
+                ),
+            ),
             version.clone(),
         ];
         let outs: Vec<&str> = geometry_outputs.iter().map(String::as_str).collect();
@@ -312,7 +319,19 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
                     format.importer()
                 ),
             );
-            let (mog, w) = stages::import(&bytes, &model_path, format)?;
+            let map_text = match &o.material_map {
+                Some(m) => Some((
+                    String::from_utf8_lossy(&read(&dir.join(m))?).into_owned(),
+                    m.clone(),
+                )),
+                None => None,
+            };
+            let (mog, w) = stages::import(
+                &bytes,
+                &model_path,
+                format,
+                map_text.as_ref().map(|(t, n)| (t.as_str(), n.as_str())),
+            )?;
             warnings.extend(w);
             let g = stages::geometry(mog, &model_rel)?;
             warnings.extend(g.warnings.iter().cloned());

@@ -51,55 +51,74 @@ pub struct Geometry {
     pub warnings: Vec<String>,
 }
 
-fn mog_text(records: &[mog::record::Record], provenance: &str) -> Result<Vec<u8>, StageError> {
+fn mog_text(records: &[mog::record::Located], provenance: &str) -> Result<Vec<u8>, StageError> {
     let mut w = mog::write::Writer::new(Vec::new(), provenance).map_err(|e| err("import", e))?;
     for r in records {
-        w.write(r).map_err(|e| err("import", e))?;
+        w.write(&r.record).map_err(|e| err("import", e))?;
     }
     w.finish().map_err(|e| err("import", e))?;
     Ok(w.into_inner())
 }
 
-/// Imports a model file's bytes as MOG text. `path` names it in messages
-/// and locates what it refers to (`.mtl` libraries, glTF buffers).
+/// Imports a model file's bytes as MOG text, through the importers'
+/// common shape (bytes in, located records and counted warnings out).
+/// `path` names it in messages and locates what it refers to (`.mtl`
+/// libraries, glTF buffers).
 pub fn import(
     bytes: &[u8],
     path: &Path,
     format: ModelFormat,
+    map: Option<(&str, &str)>,
 ) -> Result<(Vec<u8>, Vec<String>), StageError> {
     let name = path.display().to_string();
-    let mut warnings = Vec::new();
-    let mog = match format {
-        ModelFormat::Mog => bytes.to_vec(),
-        ModelFormat::Eagle => {
-            let c = eagle2mog::convert(bytes, &name, &eagle2mog::Options::default())
-                .map_err(|e| err("import", e))?;
-            warnings.extend(c.warnings.iter().map(|w| format!("import: {}", w.message)));
-            mog_text(&c.records, &format!("# eagle2mog {name}"))?
+    let base = path
+        .parent()
+        .filter(|p| !p.as_os_str().is_empty())
+        .unwrap_or(Path::new("."));
+    let mut records: Vec<mog::record::Located> = Vec::new();
+    let map = match map {
+        Some((text, file)) => {
+            mog::import::MaterialMap::parse(text, file).map_err(|e| err("import", e))?
         }
+        None => mog::import::MaterialMap::default(),
+    };
+    let (report, importer) = match format {
+        ModelFormat::Mog => return Ok((bytes.to_vec(), Vec::new())),
+        ModelFormat::Eagle => (
+            eagle2mog::import(bytes, &name, &eagle2mog::Options::default(), &mut records)
+                .map_err(|e| err("import", e))?,
+            "eagle2mog",
+        ),
         ModelFormat::Obj => {
             let opts = obj2mog::Options {
-                base_dir: path.parent().unwrap_or(Path::new(".")).to_path_buf(),
+                base_dir: base.to_path_buf(),
+                map: map.clone(),
                 ..obj2mog::Options::default()
             };
-            let c = obj2mog::convert_text(bytes, &name, &opts).map_err(|e| err("import", e))?;
-            warnings.extend(c.warnings.iter().map(|w| format!("import: {}", w.message)));
-            let mut records = Vec::new();
-            c.for_each_record(|r| {
-                records.push(r.clone());
-                Ok(())
-            })
-            .map_err(|e| err("import", e))?;
-            mog_text(&records, &format!("# obj2mog {name}"))?
+            (
+                obj2mog::import(bytes, &name, &opts, &mut records).map_err(|e| err("import", e))?,
+                "obj2mog",
+            )
         }
         ModelFormat::Gltf | ModelFormat::Glb => {
-            let c =
-                gltf2mog::convert_bytes(bytes, &name, path.parent(), &gltf2mog::Options::default())
-                    .map_err(|e| err("import", e))?;
-            warnings.extend(c.warnings.iter().map(|w| format!("import: {}", w.message)));
-            mog_text(&c.records, &format!("# gltf2mog {name}"))?
+            let opts = gltf2mog::Options {
+                base_dir: Some(base.to_path_buf()),
+                map: map.clone(),
+                ..gltf2mog::Options::default()
+            };
+            (
+                gltf2mog::import(bytes, &name, &opts, &mut records)
+                    .map_err(|e| err("import", e))?,
+                "gltf2mog",
+            )
         }
     };
+    let warnings = report
+        .warnings
+        .iter()
+        .map(|w| format!("import: {}", w.message))
+        .collect();
+    let mog = mog_text(&records, &format!("# {importer} {name}"))?;
     Ok((mog, warnings))
 }
 
@@ -556,7 +575,15 @@ pub fn library_materials(codes: &[String]) -> Result<(String, Vec<(String, Vec<u
         return Ok((String::new(), Vec::new()));
     }
     let lib = radlib::Library::open(library_root()).map_err(|e| err("materials", e))?;
-    let r = lib.resolve(codes).map_err(|e| err("materials", e))?;
+    let r = lib.resolve(codes).map_err(|e| {
+        // OBJ and glTF name their materials in words: say how they become codes.
+        let hint = if codes.iter().any(|c| !(c.len() == 5 && c.bytes().all(|b| b.is_ascii_digit()))) {
+            "; an OBJ or glTF material name is given a library code in [files] material_map (NAME CODE per line, * for the rest)"
+        } else {
+            ""
+        };
+        err("materials", format!("{e}{hint}"))
+    })?;
     let mut files = Vec::new();
     for f in &r.files {
         let p = lib.path(f);

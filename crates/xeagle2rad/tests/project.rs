@@ -283,3 +283,47 @@ fn codes_come_from_the_library_and_an_unknown_code_names_the_closest() {
         "{err}"
     );
 }
+
+#[test]
+fn an_obj_model_told_by_content_with_its_names_mapped_to_codes() {
+    let dir = tempfile::tempdir().unwrap();
+    // No .obj extension: the content says what it is.
+    fs::write(
+        dir.path().join("floor.txt"),
+        "# a floor and a wall\nv 0 0 0\nv 4 0 0\nv 4 4 0\nv 0 4 0\nv 0 0 3\nv 4 0 3\nusemtl Floor\nf 1 2 3 4\nusemtl Wall\nf 1 5 6 2\n",
+    )
+    .unwrap();
+    fs::write(dir.path().join("names.map"), "Floor 00003\n* 00002\n").unwrap();
+    fs::write(
+        dir.path().join("xeagle2rad.toml"),
+        "[files]\nmodel = \"floor.txt\"\nmaterial_map = \"names.map\"\n[daylight]\nuse_today = false\n[report]\nspacing = 2\nbounces = 1\n",
+    )
+    .unwrap();
+    let out = run(&["both"], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("floor.txt (obj2mog)"),
+        "{}",
+        text(&out.stderr)
+    );
+    let m = fs::read_to_string(dir.path().join("floor_materials.rad")).unwrap();
+    for code in ["00002", "00003"] {
+        assert!(
+            m.lines().any(|l| l.split_whitespace().nth(2) == Some(code)),
+            "{code} not in\n{m}"
+        );
+    }
+    // Without the map the names are no codes: the error says how to map them.
+    fs::write(
+        dir.path().join("xeagle2rad.toml"),
+        "[files]\nmodel = \"floor.txt\"\n",
+    )
+    .unwrap();
+    let out = run(&["convert"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("material_map"),
+        "{}",
+        text(&out.stderr)
+    );
+}
