@@ -1,0 +1,231 @@
+//! Pictures of Radiance scenes, as `rpict` makes them, over the bundled
+//! renderer: a [`view::View`] (all six of Radiance's lenses, its view
+//! options and resolution rule), a pixel sampler with rpict's `-ps -pt -pj`
+//! meanings, and irradiance pictures (`-i`). Pictures are
+//! [`radimage::Image`]s, written by `radimage` as Radiance HDR, OpenEXR or
+//! PNG.
+//!
+//! ```
+//! use radpict::view::View;
+//! let cam = View::parse("-vth -vp 2 2 0.85 -vd 0 0 1 -vu 0 1 0 -vh 180 -vv 180")
+//!     .unwrap()
+//!     .setup()
+//!     .unwrap();
+//! // the centre of a hemispherical fisheye looks along -vd
+//! let r = cam.ray(0.5, 0.5).unwrap();
+//! assert!((r.dir.z - 1.0).abs() < 1e-12);
+//! // rpict's resolution rule: a 180 x 180 degree fisheye is square
+//! assert_eq!(cam.resolution(640, 480, 1.0), (480, 480, 1.0));
+//! ```
+#![warn(missing_docs)]
+
+pub mod backend;
+pub mod fisheye;
+pub mod view;
+
+use backend::Backend;
+use glam::DVec3;
+use radimage::Image;
+use rayon::prelude::*;
+use render::rng::Rng;
+use std::fmt;
+use view::Camera;
+
+/// How pixels are sampled (rpict's `-ps -pt -pj`) and what they hold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sampling {
+    /// `-ps`: every `ps`-th pixel is traced first; 1 traces every pixel.
+    pub ps: u32,
+    /// `-pt`: where neighbouring samples differ by more than this fraction
+    /// (in any channel), every pixel between them is traced; elsewhere the
+    /// pixels between are interpolated.
+    pub pt: f64,
+    /// `-pj`: pixel jitter, 0 (pixel centres) to 1 (anywhere in the pixel).
+    pub pj: f64,
+    /// `-i`: irradiance on the surfaces seen instead of radiance.
+    pub irradiance: bool,
+    /// Seed of the jitter (the renderer has its own).
+    pub seed: u64,
+}
+
+impl Default for Sampling {
+    /// rpict's defaults: `-ps 4 -pt .05 -pj .67`.
+    fn default() -> Sampling {
+        Sampling {
+            ps: 4,
+            pt: 0.05,
+            pj: 0.67,
+            irradiance: false,
+            seed: 0,
+        }
+    }
+}
+
+/// A pixel the renderer could not compute.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RenderError {
+    /// Column from the left.
+    pub x: usize,
+    /// Row from the top.
+    pub y: usize,
+    /// The renderer's message (it carries the scene location).
+    pub message: String,
+}
+
+impl fmt::Display for RenderError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "pixel ({}, {}): {}", self.x, self.y, self.message)
+    }
+}
+
+impl std::error::Error for RenderError {}
+
+/// Counts of a finished picture.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Stats {
+    /// Pixels traced (the rest were interpolated).
+    pub traced: u64,
+    /// Pixels outside a fisheye's circle (black).
+    pub outside: u64,
+}
+
+/// Radiance's `bigdiff`: does any channel differ by more than `md` of the
+/// other?
+fn bigdiff(a: DVec3, b: DVec3, md: f64) -> bool {
+    (0..3).any(|i| a[i] - b[i] > md * b[i] || b[i] - a[i] > md * a[i])
+}
+
+/// Renders a `width` x `height` picture through `cam` on all threads of
+/// the current rayon pool. The result does not depend on the thread
+/// count: every pixel's jitter and random stream come from its position.
+pub fn render(
+    backend: &Backend,
+    cam: &Camera,
+    width: usize,
+    height: usize,
+    s: &Sampling,
+) -> Result<(Image, Stats), RenderError> {
+    let mut img = Image::new(width, height);
+    if width == 0 || height == 0 {
+        return Ok((img, Stats::default()));
+    }
+    let step = s.ps.max(1) as usize;
+    let pj = s.pj.clamp(0.0, 1.0);
+    // Radiance pixel (x, y): y = 0 is the bottom row.
+    let trace = |x: usize, y: usize| -> Result<Option<DVec3>, RenderError> {
+        let index = (y * width + x) as u64;
+        let mut rng = Rng::new(s.seed ^ 0x5eed_917c, index);
+        let jx = 0.5 + pj * (0.5 - rng.next_f64());
+        let jy = 0.5 + pj * (0.5 - rng.next_f64());
+        let Some(r) = cam.ray(
+            (x as f64 + jx) / width as f64,
+            (y as f64 + jy) / height as f64,
+        ) else {
+            return Ok(None);
+        };
+        backend
+            .value(r.org, r.dir, index, s.irradiance)
+            .map(Some)
+            .map_err(|message| RenderError {
+                x,
+                y: height - 1 - y,
+                message,
+            })
+    };
+    let grid = |n: usize| -> Vec<usize> {
+        let mut g: Vec<usize> = (0..n).step_by(step).collect();
+        if *g.last().unwrap_or(&0) != n - 1 {
+            g.push(n - 1);
+        }
+        g
+    };
+    let (gx, gy) = (grid(width), grid(height));
+    // First pass: the coarse grid.
+    let coarse: Vec<Vec<Option<DVec3>>> = gy
+        .par_iter()
+        .map(|&y| {
+            gx.iter()
+                .map(|&x| trace(x, y))
+                .collect::<Result<Vec<_>, _>>()
+        })
+        .collect::<Result<_, _>>()?;
+    // Which cells need every pixel traced: corners that differ, or a
+    // fisheye edge crossing the cell.
+    let val = |o: Option<DVec3>| o.unwrap_or(DVec3::ZERO);
+    let mut refine = vec![vec![false; gx.len().saturating_sub(1)]; gy.len().saturating_sub(1)];
+    for (j, row) in refine.iter_mut().enumerate() {
+        for (i, r) in row.iter_mut().enumerate() {
+            let c = [
+                coarse[j][i],
+                coarse[j][i + 1],
+                coarse[j + 1][i],
+                coarse[j + 1][i + 1],
+            ];
+            let some = c.iter().filter(|v| v.is_some()).count();
+            *r = (some != 0 && some != 4)
+                || (0..4).any(|a| (a + 1..4).any(|b| bigdiff(val(c[a]), val(c[b]), s.pt)));
+        }
+    }
+    let cell = |g: &[usize], v: usize| -> (usize, f64) {
+        let k = g
+            .partition_point(|&p| p <= v)
+            .saturating_sub(1)
+            .min(g.len().saturating_sub(2));
+        let span = (g[k + 1] - g[k]) as f64;
+        (k, (v - g[k]) as f64 / span)
+    };
+    let rows: Vec<(Vec<[f32; 3]>, Stats)> = (0..height)
+        .into_par_iter()
+        .map(|y| {
+            let mut out = Vec::with_capacity(width);
+            let mut st = Stats::default();
+            let on_row = gy.binary_search(&y).ok();
+            for x in 0..width {
+                let on_col = gx.binary_search(&x).ok();
+                let v = if let (Some(j), Some(i)) = (on_row, on_col) {
+                    st.traced += 1;
+                    coarse[j][i]
+                } else {
+                    let (i, fx) = cell(&gx, x);
+                    let (j, fy) = cell(&gy, y);
+                    if refine[j][i] {
+                        st.traced += 1;
+                        trace(x, y)?
+                    } else {
+                        let c = |jj: usize, ii: usize| val(coarse[jj][ii]);
+                        let lo = c(j, i) * (1.0 - fx) + c(j, i + 1) * fx;
+                        let hi = c(j + 1, i) * (1.0 - fx) + c(j + 1, i + 1) * fx;
+                        Some(lo * (1.0 - fy) + hi * fy)
+                    }
+                };
+                if v.is_none() {
+                    st.outside += 1;
+                }
+                let v = val(v).max(DVec3::ZERO);
+                out.push([v.x as f32, v.y as f32, v.z as f32]);
+            }
+            Ok((out, st))
+        })
+        .collect::<Result<_, RenderError>>()?;
+    let mut stats = Stats::default();
+    for (y, (row, st)) in rows.into_iter().enumerate() {
+        let top = height - 1 - y;
+        img.pixels[top * width..(top + 1) * width].copy_from_slice(&row);
+        stats.traced += st.traced;
+        stats.outside += st.outside;
+    }
+    Ok((img, stats))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn bigdiff_is_radiance_s() {
+        let a = DVec3::splat(1.0);
+        assert!(!bigdiff(a, DVec3::splat(1.04), 0.05));
+        assert!(bigdiff(a, DVec3::new(1.0, 1.06, 1.0), 0.05));
+        assert!(bigdiff(DVec3::ZERO, DVec3::splat(1e-9), 0.05));
+    }
+}
