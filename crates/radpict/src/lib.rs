@@ -23,11 +23,11 @@ pub mod backend;
 pub mod fisheye;
 pub mod view;
 
-use backend::Backend;
 use glam::DVec3;
 use radimage::Image;
+use radtrace::rng::Rng;
+use radtrace::Renderer;
 use rayon::prelude::*;
-use render::rng::Rng;
 use std::fmt;
 use view::Camera;
 
@@ -62,23 +62,31 @@ impl Default for Sampling {
 }
 
 /// A pixel the renderer could not compute.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug)]
 pub struct RenderError {
     /// Column from the left.
     pub x: usize,
     /// Row from the top.
     pub y: usize,
-    /// The renderer's message (it carries the scene location).
-    pub message: String,
+    /// The renderer's error (it carries the scene location).
+    pub error: radtrace::Error,
 }
 
 impl fmt::Display for RenderError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "pixel ({}, {}): {}", self.x, self.y, self.message)
+        match self.error.loc() {
+            // a located error leads with its place, the pixel follows
+            Some(_) => write!(f, "{} (pixel {}, {})", self.error, self.x, self.y),
+            None => write!(f, "pixel ({}, {}): {}", self.x, self.y, self.error),
+        }
     }
 }
 
-impl std::error::Error for RenderError {}
+impl std::error::Error for RenderError {
+    fn source(&self) -> Option<&(dyn std::error::Error + 'static)> {
+        Some(&self.error)
+    }
+}
 
 /// Counts of a finished picture.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -99,7 +107,7 @@ fn bigdiff(a: DVec3, b: DVec3, md: f64) -> bool {
 /// the current rayon pool. The result does not depend on the thread
 /// count: every pixel's jitter and random stream come from its position.
 pub fn render(
-    backend: &Backend,
+    renderer: &Renderer,
     cam: &Camera,
     width: usize,
     height: usize,
@@ -123,13 +131,12 @@ pub fn render(
         ) else {
             return Ok(None);
         };
-        backend
-            .value(r.org, r.dir, index, s.irradiance)
+        backend::value(renderer, r.org, r.dir, index, 0, s.irradiance)
             .map(Some)
-            .map_err(|message| RenderError {
+            .map_err(|error| RenderError {
                 x,
                 y: height - 1 - y,
-                message,
+                error,
             })
     };
     let grid = |n: usize| -> Vec<usize> {

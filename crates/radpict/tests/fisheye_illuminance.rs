@@ -10,31 +10,21 @@
 //! with room to spare; the release benchmark (scripts/bench/radpict.sh)
 //! repeats it at full resolution and more bounces.
 
-use radpict::backend::Backend;
 use radpict::view::View;
 use radpict::Sampling;
-use render::trace::{Options, Tracer};
+use radtrace::{Options, Renderer};
 use std::path::PathBuf;
 
-fn scene(name: &str) -> render::scene::Scene {
+fn renderer(name: &str, options: Options) -> Renderer {
     let path = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("../render/tests/data")
+        .join("../radtrace/tests/data")
         .join(name);
-    // skybright.cal comes with the project's libraries/
-    let files =
-        render::shading::PatternFiles::with_path(vec![
-            PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../libraries")
-        ]);
-    render::run::load(&[path], &files).unwrap()
-}
-
-fn lux(v: glam::DVec3) -> f64 {
-    render::run::lux(v)
+    // skybright.cal is bundled with the renderer
+    Renderer::from_files(&[path], options).unwrap()
 }
 
 #[test]
 fn fisheye_sum_equals_irradiance_in_the_test_room() {
-    let scene = scene("testroom.rad");
     let point = glam::DVec3::new(2.0, 2.0, 0.85);
     let cam = View::parse("-vth -vp 2 2 0.85 -vd 0 0 1 -vu 0 1 0 -vh 180 -vv 180")
         .unwrap()
@@ -46,16 +36,13 @@ fn fisheye_sum_equals_irradiance_in_the_test_room() {
         ad: 16,
         ..Options::default()
     };
-    let backend = Backend {
-        scene: &scene,
-        options: &pic_opt,
-    };
+    let pic = renderer("testroom.rad", pic_opt);
     let s = Sampling {
         ps: 1,
         pj: 1.0,
         ..Sampling::default()
     };
-    let (img, stats) = radpict::render(&backend, &cam, 100, 100, &s).unwrap();
+    let (img, stats) = radpict::render(&pic, &cam, 100, 100, &s).unwrap();
     assert!(stats.outside > 0 && stats.traced == 100 * 100);
     let e_pic = radpict::fisheye::illuminance(&img, &cam).unwrap();
     let irr_opt = Options {
@@ -63,8 +50,8 @@ fn fisheye_sum_equals_irradiance_in_the_test_room() {
         ad: 8192,
         ..Options::default()
     };
-    let t = Tracer::new(&scene, &irr_opt);
-    let e_pt = lux(t.irradiance(point, glam::DVec3::Z, 7));
+    let irr = renderer("testroom.rad", irr_opt);
+    let e_pt = radtrace::run::lux(irr.irradiance(point, glam::DVec3::Z, 7, 0).unwrap());
     let d = e_pic / e_pt - 1.0;
     eprintln!(
         "fisheye {e_pic:.2} lux, irradiance {e_pt:.2} lux: {:+.2} %",

@@ -5,10 +5,9 @@ use clap::Parser;
 use cliutil::{Failure, Output, Warnings};
 use radimage::tone::Operator;
 use radimage::{Format, Header};
-use radpict::backend::Backend;
 use radpict::view::{view_lines, View, ViewError};
 use radpict::Sampling;
-use render::trace::Options;
+use radtrace::{Options, Renderer};
 use std::ffi::OsString;
 use std::io::Write;
 use std::path::PathBuf;
@@ -399,11 +398,11 @@ fn body(args: Args) -> Result<(), Failure> {
         portals: !args.no_portals,
         dr: args.dr,
     };
-    let files = render::shading::PatternFiles::from_env();
-    let mut scene =
-        render::run::load(&args.files, &files).map_err(|e| Failure::Input(e.to_string()))?;
-    scene.set_relays(args.dr);
-    for w in &scene.warnings {
+    let renderer =
+        Renderer::from_files(&args.files, options).map_err(|e| Failure::Input(e.to_string()))?;
+    // scene warnings before the long render, pattern warnings after it
+    let before = renderer.warnings();
+    for w in &before {
         warnings.warn("scene", w)?;
     }
     let sampling = Sampling {
@@ -417,17 +416,11 @@ fn body(args: Args) -> Result<(), Failure> {
         .num_threads(args.threads.unwrap_or(0))
         .build()
         .map_err(|e| Failure::Input(format!("cannot start worker threads: {e}")))?;
-    let backend = Backend {
-        scene: &scene,
-        options: &options,
-    };
     let (img, _stats) = pool
-        .install(|| radpict::render(&backend, &cam, w as usize, h as usize, &sampling))
+        .install(|| radpict::render(&renderer, &cam, w as usize, h as usize, &sampling))
         .map_err(|e| Failure::Input(e.to_string()))?;
-    for p in &scene.patterns {
-        for m in p.warnings() {
-            warnings.warn("pattern", &m)?;
-        }
+    for m in renderer.warnings().iter().skip(before.len()) {
+        warnings.warn("pattern", m)?;
     }
     let header = Header {
         commands: vec![cliutil::command_line("radpict")],
