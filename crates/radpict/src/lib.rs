@@ -32,6 +32,14 @@ use std::fmt;
 use view::Camera;
 
 /// How pixels are sampled (rpict's `-ps -pt -pj`) and what they hold.
+///
+/// Like rpict, a coarse grid of every `ps`-th pixel is traced first and
+/// the pixels between are traced only where neighbouring samples differ by
+/// more than `pt` (Radiance's `bigdiff`), else interpolated. Unlike
+/// rpict's scanline-by-scanline quincunx refinement, the grid is square
+/// and each cell is refined whole (all its pixels traced) or interpolated
+/// bilinearly, so cells are independent and render in parallel; a cell a
+/// fisheye's edge crosses is always traced.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Sampling {
     /// `-ps`: every `ps`-th pixel is traced first; 1 traces every pixel.

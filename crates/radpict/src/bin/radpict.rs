@@ -379,6 +379,13 @@ fn body(args: Args) -> Result<(), Failure> {
     let cam = view
         .setup()
         .map_err(|e| cliutil::usage_error(format!("{e} in view '{view}'")))?;
+    if view.va > 0.0 {
+        // the renderer's primary rays have no length limit yet
+        warnings.warn(
+            "view",
+            "aft clipping (-va) is not applied: surfaces beyond it are seen",
+        )?;
+    }
     let (w, h, pa) = cam.resolution(args.x, args.y, args.pa);
     let av = match args.av.as_deref() {
         Some([r, g, b]) => glam::DVec3::new(*r, *g, *b),
