@@ -12,8 +12,11 @@
 #
 #   cargo build --release -p radpict -p radtrace && scripts/bench/radpict.sh
 #
-# Settings can be overridden: X (picture size, default 128), REF (rpict's
-# reference settings), OURS (radpict's), SCENES, OUT (keeps the pictures).
+# Settings can be overridden: X (picture size, default 64, so 64 x 48),
+# REF (rpict's reference settings), OURS (radpict's), SCENES, OUT (keeps
+# the pictures; a reference already there is reused). Both renderers trace
+# pixel centres (-pj 0): with jitter, pixels on the sun patch's edges alone
+# make 5 % of block difference between two rpict runs of the same scene.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$PWD
@@ -22,11 +25,11 @@ RADIANCE_BIN=${RADIANCE_BIN:-$root/.venv/lib/python3.11/site-packages/pyradiance
 RADIANCE_LIB=${RADIANCE_LIB:-$root/.venv/lib/python3.11/site-packages/pyradiance/lib}
 export PATH=$RADIANCE_BIN:$PATH
 export RAYPATH=.:$RADIANCE_LIB
-X=${X:-128}
+X=${X:-64}
 SCENES=${SCENES:-testroom sunroom}
 VIEW=${VIEW:--vtv -vp 2 0.4 1.5 -vd 0 1 -0.35 -vu 0 0 1 -vh 75 -vv 60}
-REF=${REF:--ab 7 -ad 2048 -as 1024 -aa 0.07 -ar 512 -lw 1e-4}
-OURS=${OURS:--ab 7 -ad 512}
+REF=${REF:--ab 6 -ad 1024 -as 512 -aa 0.1 -ar 256 -lw 1e-4}
+OURS=${OURS:--ab 7 -ad 2048}
 OUT=${OUT:-$(mktemp -d)}
 mkdir -p "$OUT"
 data=$root/crates/radtrace/tests/data
@@ -45,7 +48,10 @@ for s in $SCENES; do
     "$BIN/radpict" -vth -vp 2 2 0.85 -vd 0 0 1 -vu 0 1 0 -vh 180 -vv 180 \
         -x 256 -y 256 -ps 1 -pj 1 -ab 2 -ad 64 "$data/$s.rad" > "$OUT/$s-fisheye.hdr"
     e_pic=$(cmp fisheye "$OUT/$s-fisheye.hdr")
-    e_pt=$(echo "2 2 0.85 0 0 1" | "$BIN/radtrace" -h --lux -ab 3 -ad 32768 "$data/$s.rad")
+    # mean of 4 seeds: one estimate scatters by about 0.4 %
+    e_pt=$(for seed in 0 1 2 3; do
+        echo "2 2 0.85 0 0 1" | "$BIN/radtrace" -h --lux -ab 3 -ad 32768 --seed $seed "$data/$s.rad"
+    done | awk '{ s += $1 } END { print s / NR }')
     awk -v s="$s" -v a="$e_pic" -v b="$e_pt" \
         'BEGIN { printf "| %s | %.1f | %.1f | %+.2f %% |\n", s, a, b, 100 * (a / b - 1) }'
 done
@@ -55,28 +61,35 @@ echo "## (2) perspective picture against rpict, ${X} x ${X} asked, 8 x 8 blocks"
 echo "view: $VIEW"
 echo "| scene | renderer | settings | cpu s | wall s | block RMS | mean |"
 echo "| --- | --- | --- | --- | --- | --- | --- |"
+: > "$OUT/ladder.tsv"
 for s in $SCENES; do
     oconv "$data/$s.rad" > "$OUT/$s.oct"
     if [ ! -s "$OUT/$s-ref.hdr" ]; then
-        t=$(cpu "$OUT/$s-ref.hdr" rpict $VIEW -x "$X" -y "$X" -ps 1 $REF "$OUT/$s.oct")
-        echo "| $s | rpict (reference) | $REF -ps 1 | ${t% *} | ${t#* } | - | - |"
+        t=$(cpu "$OUT/$s-ref.hdr" rpict $VIEW -x "$X" -y "$X" -ps 1 -pj 0 $REF "$OUT/$s.oct")
+        echo "| $s | rpict (reference) | $REF | ${t% *} | ${t#* } | - | - |"
     fi
-    t=$(cpu "$OUT/$s-ours.hdr" "$BIN/radpict" $VIEW -x "$X" -y "$X" -ps 1 $OURS "$data/$s.rad")
+    t=$(cpu "$OUT/$s-ours.hdr" "$BIN/radpict" $VIEW -x "$X" -y "$X" -ps 1 -pj 0 $OURS "$data/$s.rad")
     read -r rms mean n < <(cmp blocks "$OUT/$s-ref.hdr" "$OUT/$s-ours.hdr" 8)
-    echo "| $s | radpict | $OURS -ps 1 | ${t% *} | ${t#* } | $rms % | $mean % |"
+    echo "| $s | radpict | $OURS | ${t% *} | ${t#* } | $rms % | $mean % |"
     if [ "${LADDER:-0}" = 1 ]; then
-        for o in "-ab 7 -ad 32" "-ab 7 -ad 64" "-ab 7 -ad 128" "-ab 7 -ad 256"; do
-            t=$(cpu "$OUT/$s-l.hdr" "$BIN/radpict" $VIEW -x "$X" -y "$X" -ps 1 $o "$data/$s.rad")
+        for o in "-ab 7 -ad 16" "-ab 7 -ad 32" "-ab 7 -ad 128" "-ab 6 -ad 512"; do
+            t=$(cpu "$OUT/$s-l.hdr" "$BIN/radpict" $VIEW -x "$X" -y "$X" -ps 1 -pj 0 $o "$data/$s.rad")
             read -r rms mean n < <(cmp blocks "$OUT/$s-ref.hdr" "$OUT/$s-l.hdr" 8)
-            echo "| $s | radpict | $o -ps 1 | ${t% *} | ${t#* } | $rms % | $mean % |"
+            echo "| $s | radpict | $o | ${t% *} | ${t#* } | $rms % | $mean % |"
+            echo "$s radpict ${t% *} $rms $mean" >> "$OUT/ladder.tsv"
         done
-        for o in "-ab 7 -ad 128 -as 64 -aa 0.3 -ar 64" "-ab 7 -ad 256 -as 128 -aa 0.2 -ar 128" \
-                 "-ab 7 -ad 512 -as 256 -aa 0.15 -ar 256"; do
-            t=$(cpu "$OUT/$s-l.hdr" rpict $VIEW -x "$X" -y "$X" -ps 1 $o "$OUT/$s.oct")
+        for o in "-ab 6 -ad 128 -as 64 -aa 0.3 -ar 64" "-ab 6 -ad 256 -as 128 -aa 0.2 -ar 128" \
+                 "-ab 6 -ad 512 -as 256 -aa 0.15 -ar 256"; do
+            t=$(cpu "$OUT/$s-l.hdr" rpict $VIEW -x "$X" -y "$X" -ps 1 -pj 0 $o -lw 1e-4 "$OUT/$s.oct")
             read -r rms mean n < <(cmp blocks "$OUT/$s-ref.hdr" "$OUT/$s-l.hdr" 8)
-            echo "| $s | rpict | $o -ps 1 | ${t% *} | ${t#* } | $rms % | $mean % |"
+            echo "| $s | rpict | $o | ${t% *} | ${t#* } | $rms % | $mean % |"
+            echo "$s rpict ${t% *} $rms $mean" >> "$OUT/ladder.tsv"
         done
     fi
 done
+if [ "${LADDER:-0}" = 1 ]; then
+    python3 "$root/scripts/bench/ladderplot.py" "$OUT/ladder.tsv" "$OUT/ladder.svg"
+    echo "plot: $OUT/ladder.svg"
+fi
 echo
 echo "pictures in $OUT"
