@@ -20,7 +20,8 @@ use std::process::ExitCode;
 /// rpict's rule: the picture keeps the view's shape, so one of -x, -y may
 /// shrink; -pa 0 keeps both), pixel sampling (-ps, -pt, -pj), -i for an
 /// irradiance picture, and the renderer's options as radtrace has them
-/// (-ab, -ad, -lw, -lr, -av, -ds, -dj, -dr, -st, -dv-). A -vf FILE is a
+/// (-ab, -ad, -aa, -ar, -as, -aw, -av, -lw, -lr, -ds, -dj, -dr, -st, -dv-;
+/// -aa above 0 turns on the irradiance cache, shared by all pixels). A -vf FILE is a
 /// Radiance view file, a picture (its VIEW= line), or a .mog/.rad file
 /// with the `# view NAME ...` comments gltf2mog writes (the first, or the
 /// one --view-name picks); the view options on the command line then
@@ -101,15 +102,23 @@ struct Args {
     /// Ambient divisions (hemisphere samples at the first bounce).
     #[arg(long = "ad", default_value_t = 1024, value_name = "N")]
     ad: u32,
-    /// Ambient super-samples (accepted for rpict compatibility; no effect).
+    /// Ambient super-samples: extra hemisphere samples where the first
+    /// divisions differ most (with the cache) [default: 512].
     #[arg(long = "as", value_name = "N")]
     as_: Option<u32>,
-    /// Ambient accuracy (accepted for rpict compatibility; no cache yet).
+    /// Ambient accuracy: 0 is pure Monte Carlo (the default); above 0 the
+    /// renderer's irradiance cache, shared by all pixels, its error about
+    /// this fraction (rpict's default is 0.1).
     #[arg(long = "aa", value_name = "X")]
     aa: Option<f64>,
-    /// Ambient resolution (accepted for rpict compatibility; no effect).
+    /// Ambient resolution: cache radii at least the scene size over N (0: no
+    /// limit) [default: 256].
     #[arg(long = "ar", value_name = "N")]
     ar: Option<u32>,
+    /// Ambient value weight: below the last bounce, -av is averaged with the
+    /// cache's values, -av counting N times (0: -av alone).
+    #[arg(long = "aw", default_value_t = 0, value_name = "N")]
+    aw: u32,
     /// Ambient value used below the last bounce.
     #[arg(long = "av", num_args = 3, value_names = ["R", "G", "B"], allow_negative_numbers = true)]
     av: Option<Vec<f64>>,
@@ -137,6 +146,10 @@ struct Args {
     /// Do not aim diffuse samples through windows.
     #[arg(long)]
     no_portals: bool,
+    /// Do not treat surfaces the sun lights through windows as secondary
+    /// sources (same expected value, more noise in a sunlit room).
+    #[arg(long)]
+    no_patches: bool,
     /// Random seed (same seed and input: same picture, any thread count).
     #[arg(long, default_value_t = 0)]
     seed: u64,
@@ -177,7 +190,7 @@ const EXAMPLES: &str = "EXAMPLES:
 fn rewrite(args: impl Iterator<Item = OsString>) -> Vec<OsString> {
     const LONG: &[&str] = &[
         "vf", "vp", "vd", "vu", "vh", "vv", "vo", "va", "vs", "vl", "pa", "ps", "pt", "pj", "ab",
-        "ad", "as", "aa", "ar", "av", "lw", "lr", "ds", "dj", "dr", "st",
+        "ad", "as", "aa", "ar", "av", "aw", "lw", "lr", "ds", "dj", "dr", "st",
     ];
     let mut out = Vec::new();
     let mut after_dashdash = false;
@@ -324,16 +337,11 @@ fn word_columns(s: &str) -> Vec<(usize, &str)> {
 
 fn body(args: Args) -> Result<(), Failure> {
     let mut warnings = Warnings::new("radpict", args.strict);
-    for (flag, given) in [
-        ("-aa", args.aa.is_some()),
-        ("-ar", args.ar.is_some()),
-        ("-as", args.as_.is_some()),
-    ] {
-        if given {
-            warnings.warn(
-                "option",
-                &format!("option '{flag}' has no effect (no irradiance cache)"),
-            )?;
+    if let Some(aa) = args.aa {
+        if !(aa >= 0.0 && aa.is_finite()) {
+            return Err(cliutil::usage_error(format!(
+                "-aa must be an accuracy >= 0, found '{aa}'"
+            )));
         }
     }
     let format = match &args.output {
@@ -403,6 +411,11 @@ fn body(args: Args) -> Result<(), Failure> {
         dv: !args.dv_off,
         seed: args.seed,
         portals: !args.no_portals,
+        aa: args.aa.unwrap_or(0.0),
+        ar: args.ar.unwrap_or(256),
+        as_: args.as_.unwrap_or(512),
+        aw: args.aw,
+        patches: !args.no_patches,
         dr: args.dr,
     };
     let renderer =
