@@ -1,27 +1,35 @@
-//! The one place that knows the renderer's API: a primary ray's radiance,
-//! and the irradiance at the surface a primary ray meets (rpict `-i`).
+//! The one place that knows the renderer's API beyond its batches: what to
+//! ask for a primary ray, radiance or (rpict `-i`) the irradiance at the
+//! surface it meets.
 
 use glam::DVec3;
 use radtrace::geom::Ray;
+use radtrace::renderer::Query;
 use radtrace::Renderer;
 
-/// Radiance along a primary ray (or, with `irradiance`, the irradiance on
-/// the surface it meets, facing the ray; light sources keep their radiance,
-/// as in rpict `-i`). `pixel` and `sample` name the random stream.
-pub fn value(
-    r: &Renderer,
-    org: DVec3,
-    dir: DVec3,
-    pixel: u64,
-    sample: u32,
-    irradiance: bool,
-) -> Result<DVec3, radtrace::Error> {
+/// The renderer query for a primary ray: its radiance, or with
+/// `irradiance` the irradiance on the surface it meets, facing the ray
+/// (light sources and misses keep their radiance, as in rpict `-i`).
+/// `pixel` names the random stream.
+pub fn query(r: &Renderer, org: DVec3, dir: DVec3, pixel: u64, irradiance: bool) -> Query {
     if irradiance {
         if let Some((p, n, false)) = first_hit(r, org, dir) {
-            return r.irradiance(p, n, pixel, sample);
+            return Query {
+                irradiance: true,
+                org: p,
+                dir: n,
+                pixel,
+                sample: 0,
+            };
         }
     }
-    r.radiance(org, dir, pixel, sample)
+    Query {
+        irradiance: false,
+        org,
+        dir,
+        pixel,
+        sample: 0,
+    }
 }
 
 /// The first surface a ray meets: point, normal facing the ray, and

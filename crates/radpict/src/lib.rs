@@ -25,9 +25,9 @@ pub mod view;
 
 use glam::DVec3;
 use radimage::Image;
+use radtrace::renderer::Query;
 use radtrace::rng::Rng;
 use radtrace::Renderer;
-use rayon::prelude::*;
 use std::fmt;
 use view::Camera;
 
@@ -127,25 +127,41 @@ pub fn render(
     }
     let step = s.ps.max(1) as usize;
     let pj = s.pj.clamp(0.0, 1.0);
-    // Radiance pixel (x, y): y = 0 is the bottom row.
-    let trace = |x: usize, y: usize| -> Result<Option<DVec3>, RenderError> {
+    // Radiance pixel (x, y): y = 0 is the bottom row. None: no ray (outside
+    // a fisheye's circle).
+    let query = |x: usize, y: usize| -> Option<Query> {
         let index = (y * width + x) as u64;
         let mut rng = Rng::new(s.seed ^ 0x5eed_917c, index);
         let jx = 0.5 + pj * (0.5 - rng.next_f64());
         let jy = 0.5 + pj * (0.5 - rng.next_f64());
-        let Some(r) = cam.ray(
+        let r = cam.ray(
             (x as f64 + jx) / width as f64,
             (y as f64 + jy) / height as f64,
-        ) else {
-            return Ok(None);
-        };
-        backend::value(renderer, r.org, r.dir, index, 0, s.irradiance)
-            .map(Some)
-            .map_err(|error| RenderError {
-                x,
-                y: height - 1 - y,
-                error,
-            })
+        )?;
+        Some(backend::query(renderer, r.org, r.dir, index, s.irradiance))
+    };
+    // One batch of pixels through the renderer: traced in parallel, and
+    // with the irradiance cache each batch sees the records of the batches
+    // before it (committed in pixel order), so the picture does not depend
+    // on the thread count.
+    let trace = |pts: &[(usize, usize)]| -> Result<Vec<Option<DVec3>>, RenderError> {
+        let qs: Vec<Option<Query>> = pts.iter().map(|&(x, y)| query(x, y)).collect();
+        let batch: Vec<Query> = qs.iter().flatten().copied().collect();
+        let mut res = renderer.trace_batch(&batch).into_iter();
+        let mut out = Vec::with_capacity(pts.len());
+        for (q, &(x, y)) in qs.iter().zip(pts) {
+            out.push(match q {
+                None => None,
+                Some(_) => Some(res.next().expect("one result per query").map_err(|error| {
+                    RenderError {
+                        x,
+                        y: height - 1 - y,
+                        error,
+                    }
+                })?),
+            });
+        }
+        Ok(out)
     };
     let grid = |n: usize| -> Vec<usize> {
         let mut g: Vec<usize> = (0..n).step_by(step).collect();
@@ -155,15 +171,12 @@ pub fn render(
         g
     };
     let (gx, gy) = (grid(width), grid(height));
-    // First pass: the coarse grid.
-    let coarse: Vec<Vec<Option<DVec3>>> = gy
-        .par_iter()
-        .map(|&y| {
-            gx.iter()
-                .map(|&x| trace(x, y))
-                .collect::<Result<Vec<_>, _>>()
-        })
-        .collect::<Result<_, _>>()?;
+    // First pass: the coarse grid, a row of samples per batch.
+    let mut coarse: Vec<Vec<Option<DVec3>>> = Vec::with_capacity(gy.len());
+    for &y in &gy {
+        let pts: Vec<(usize, usize)> = gx.iter().map(|&x| (x, y)).collect();
+        coarse.push(trace(&pts)?);
+    }
     // Which cells need every pixel traced: corners that differ, or a
     // fisheye edge crossing the cell.
     let val = |o: Option<DVec3>| o.unwrap_or(DVec3::ZERO);
@@ -182,6 +195,9 @@ pub fn render(
         }
     }
     let cell = |g: &[usize], v: usize| -> (usize, f64) {
+        if g.len() < 2 {
+            return (0, 0.0); // a 1-pixel side: every pixel is on the grid
+        }
         let k = g
             .partition_point(|&p| p <= v)
             .saturating_sub(1)
@@ -189,39 +205,53 @@ pub fn render(
         let span = (g[k + 1] - g[k]) as f64;
         (k, (v - g[k]) as f64 / span)
     };
-    let rows: Vec<(Vec<[f32; 3]>, Stats)> = (0..height)
-        .into_par_iter()
-        .map(|y| {
-            let mut out = Vec::with_capacity(width);
-            let mut st = Stats::default();
-            let on_row = gy.binary_search(&y).ok();
-            for x in 0..width {
-                let on_col = gx.binary_search(&x).ok();
-                let v = if let (Some(j), Some(i)) = (on_row, on_col) {
+    let is_refined =
+        |j: usize, i: usize| refine.get(j).and_then(|r| r.get(i)).copied() == Some(true);
+    // Second pass, a row per batch: grid samples kept, refined cells
+    // traced, the rest interpolated.
+    let mut rows: Vec<(Vec<[f32; 3]>, Stats)> = Vec::with_capacity(height);
+    for y in 0..height {
+        let on_row = gy.binary_search(&y).ok();
+        let (j, fy) = cell(&gy, y);
+        let need: Vec<(usize, usize)> = (0..width)
+            .filter(|&x| {
+                let on_col = gx.binary_search(&x).is_ok();
+                !(on_row.is_some() && on_col) && is_refined(j, cell(&gx, x).0)
+            })
+            .map(|x| (x, y))
+            .collect();
+        let mut traced = trace(&need)?.into_iter();
+        let mut st = Stats::default();
+        let mut out = Vec::with_capacity(width);
+        for x in 0..width {
+            let on_col = gx.binary_search(&x).ok();
+            let v = if let (Some(jj), Some(i)) = (on_row, on_col) {
+                st.traced += 1;
+                coarse[jj][i]
+            } else {
+                let (i, fx) = cell(&gx, x);
+                if is_refined(j, i) {
                     st.traced += 1;
-                    coarse[j][i]
+                    traced.next().expect("one value per traced pixel")
                 } else {
-                    let (i, fx) = cell(&gx, x);
-                    let (j, fy) = cell(&gy, y);
-                    if refine[j][i] {
-                        st.traced += 1;
-                        trace(x, y)?
-                    } else {
-                        let c = |jj: usize, ii: usize| val(coarse[jj][ii]);
-                        let lo = c(j, i) * (1.0 - fx) + c(j, i + 1) * fx;
-                        let hi = c(j + 1, i) * (1.0 - fx) + c(j + 1, i + 1) * fx;
-                        Some(lo * (1.0 - fy) + hi * fy)
-                    }
-                };
-                if v.is_none() {
-                    st.outside += 1;
+                    // (clamped: a picture one pixel wide or high has one
+                    // grid column or row)
+                    let c = |jj: usize, ii: usize| {
+                        val(coarse[jj.min(gy.len() - 1)][ii.min(gx.len() - 1)])
+                    };
+                    let lo = c(j, i) * (1.0 - fx) + c(j, i + 1) * fx;
+                    let hi = c(j + 1, i) * (1.0 - fx) + c(j + 1, i + 1) * fx;
+                    Some(lo * (1.0 - fy) + hi * fy)
                 }
-                let v = val(v).max(DVec3::ZERO);
-                out.push([v.x as f32, v.y as f32, v.z as f32]);
+            };
+            if v.is_none() {
+                st.outside += 1;
             }
-            Ok((out, st))
-        })
-        .collect::<Result<_, RenderError>>()?;
+            let v = val(v).max(DVec3::ZERO);
+            out.push([v.x as f32, v.y as f32, v.z as f32]);
+        }
+        rows.push((out, st));
+    }
     let mut stats = Stats::default();
     for (y, (row, st)) in rows.into_iter().enumerate() {
         let top = height - 1 - y;

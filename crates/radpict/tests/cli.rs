@@ -241,3 +241,34 @@ fn irradiance_pictures_hold_irradiance() {
     let want = std::f64::consts::PI * 50.0 * (0.2f64 / 2.5).powi(2);
     assert!((e / want - 1.0).abs() < 0.03, "{e} against {want}");
 }
+
+#[test]
+fn pictures_do_not_depend_on_the_thread_count_even_with_the_cache() {
+    let (d, s) = setup();
+    let sp = s.to_str().unwrap();
+    let mut outs = Vec::new();
+    for n in ["1", "2"] {
+        let mut a: Vec<&str> = VIEW.to_vec();
+        a.extend([
+            "-x", "20", "-y", "20", "-ab", "1", "-ad", "32", "-aa", "0.2", "-n", n, sp,
+        ]);
+        let out = radpict(&a, d.path());
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        outs.push(radimage::hdr::read(&out.stdout[..], "o").unwrap().0);
+    }
+    // (the headers differ: they hold the command lines)
+    assert!(outs[0] == outs[1], "-n 1 and -n 2 differ");
+    // a one-pixel-wide picture is still a picture
+    let out = radpict(&["-x", "1", "-y", "5", "-pa", "0", sp], d.path());
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let (img, _) = radimage::hdr::read(&out.stdout[..], "o").unwrap();
+    assert_eq!((img.width, img.height), (1, 5));
+}
