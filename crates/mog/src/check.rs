@@ -27,15 +27,13 @@
 //! 1e-6 of its length, or than `FTINY`).
 
 use crate::context::Context;
-use crate::error::Error;
+use crate::error::{Error, ReadError};
 use crate::geom::{self, FaceError, Frame, RADIANCE_VERTEPS};
-use crate::read::Reader;
 use crate::record::*;
 use crate::scene::{Builder, Item};
 use crate::write::fmt_f64;
 use glam::DVec3;
 use std::fmt;
-use std::io::BufRead;
 
 /// Radiance's `FTINY` (double-precision build), in metres here.
 pub const FTINY: f64 = 1e-6;
@@ -45,8 +43,11 @@ pub const MAX_COORDINATE_M: f64 = 1e12;
 pub const SLIVER_RATIO: f64 = 1e-6;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+/// How bad a finding is.
 pub enum Severity {
+    /// Lossy but renders.
     Warning,
+    /// Radiance drops, rejects or misrenders it.
     Error,
 }
 
@@ -63,10 +64,15 @@ impl fmt::Display for Severity {
 /// `file:line:col: error: message [rule] (object 'name')`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Diagnostic {
+    /// Where the record is.
     pub loc: Loc,
+    /// Error or warning.
     pub severity: Severity,
+    /// The rule's stable key, e.g. `zero-area`.
     pub rule: &'static str,
+    /// What was found.
     pub message: String,
+    /// The object in force.
     pub object: String,
 }
 
@@ -83,8 +89,11 @@ impl fmt::Display for Diagnostic {
 /// Totals of a run.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct Summary {
+    /// Records read.
     pub records: u64,
+    /// Errors found.
     pub errors: u64,
+    /// Warnings found.
     pub warnings: u64,
 }
 
@@ -358,8 +367,9 @@ fn short(x: f64) -> String {
 }
 
 /// Checks a stream, handing each diagnostic to `sink` as it is found.
-pub fn check<R: BufRead, F>(reader: Reader<R>, mut sink: F) -> Result<Summary, Error>
+pub fn check<I, F>(source: I, mut sink: F) -> Result<Summary, Error>
 where
+    I: IntoIterator<Item = Result<Located, ReadError>>,
     F: FnMut(&Diagnostic) -> Result<(), Error>,
 {
     let mut ctx = Context::new();
@@ -372,7 +382,7 @@ where
         object: String::new(),
     };
     let mut placed: Vec<Item> = Vec::new();
-    for r in reader {
+    for r in source {
         let located = r?;
         ctx.update(&located.record);
         ck.summary.records += 1;
@@ -381,9 +391,10 @@ where
         ck.object = ctx.object().to_string();
         match &located.record {
             Record::Face(f) => {
-                let pts = ctx
-                    .face_positions(f)
-                    .map_err(|m| Error::Invalid(format!("{}: {m}", located.loc)))?;
+                let pts = ctx.face_positions(f).map_err(|message| Error::Invalid {
+                    loc: located.loc.clone(),
+                    message,
+                })?;
                 ck.polygon(&Polygon {
                     outer: pts,
                     holes: Vec::new(),
@@ -406,11 +417,7 @@ where
         if let Some(Item::Placement(p)) = builder.push(located)? {
             placed.clear();
             if let Err(e) = builder.expand(&p, &mut placed) {
-                let why = e
-                    .message
-                    .split(" (in instance")
-                    .next()
-                    .unwrap_or(&e.message);
+                let why = &e.message;
                 ck.err(
                     "unplaceable",
                     format!(
@@ -427,6 +434,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::read::Reader;
 
     fn lint(body: &str) -> Vec<String> {
         let text = format!("mog 1\nobject wall\n{body}");

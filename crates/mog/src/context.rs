@@ -49,6 +49,7 @@ impl Default for Context {
 }
 
 impl Context {
+    /// The context at the start of a stream.
     pub fn new() -> Context {
         Context {
             header: Header::default(),

@@ -8,19 +8,19 @@
 //! (instances expanded), which is what a renderer sees and what a `.rif`
 //! ZONE must enclose.
 
-use crate::error::Error;
+use crate::error::{Error, ReadError};
 use crate::measure::{self, Bbox};
-use crate::read::Reader;
 use crate::record::*;
 use crate::scene::{Builder, Item};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
-use std::io::BufRead;
 
 /// The summary of a stream.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Info {
+    /// The input's name (of the first record's location).
     pub file: String,
+    /// The header directives.
     pub header: Header,
     /// Records in the stream by kind name (`polygons`, ..., `meshes` = vertex
     /// tables, `faces`, `instances`, `definitions`, `holes`, `comments`).
@@ -50,10 +50,13 @@ const COUNT_KEYS: [&str; 12] = [
     "comments",
 ];
 
-/// Reads a whole stream and summarises it.
-pub fn info<R: BufRead>(reader: Reader<R>) -> Result<Info, Error> {
+/// Reads a whole stream and summarises it; [`Info::file`] is the file of
+/// the first record's location.
+pub fn info<I>(source: I) -> Result<Info, Error>
+where
+    I: IntoIterator<Item = Result<Located, ReadError>>,
+{
     let mut inf = Info {
-        file: reader.file_name().to_string(),
         bbox: Bbox::EMPTY,
         ..Info::default()
     };
@@ -64,8 +67,11 @@ pub fn info<R: BufRead>(reader: Reader<R>) -> Result<Info, Error> {
     let mut placed = Vec::new();
     // Lengths are converted once the header is known (it precedes geometry).
     let mut metres = 1.0;
-    for r in reader {
+    for r in source {
         let rec = r?;
+        if inf.file.is_empty() {
+            inf.file = rec.loc.file.to_string();
+        }
         let key = match &rec.record {
             Record::Polygon(p) => {
                 *inf.counts.get_mut("holes").expect("key") += p.holes.len() as u64;
@@ -125,12 +131,14 @@ fn add(inf: &mut Info, item: &Item, metres: f64) -> Result<(), Error> {
     if !area.is_finite() || (e != Bbox::EMPTY && !(lo.is_finite() && hi.is_finite())) {
         // Legal MOG (1e300 reads back exactly) but beyond what f64 can
         // measure: an error rather than an infinite or null answer.
-        return Err(Error::Invalid(format!(
-            "{}: '{}' is too large to measure: its extent or area overflows f64; \
-             expected model coordinates and radii (mogcheck reports them)",
-            s.loc,
-            s.geometry.to_record().keyword()
-        )));
+        return Err(Error::Invalid {
+            loc: s.loc.clone(),
+            message: format!(
+                "'{}' is too large to measure: its extent or area overflows f64; \
+                 expected model coordinates and radii (mogcheck reports them)",
+                s.geometry.to_record().keyword()
+            ),
+        });
     }
     if !e.is_empty() {
         inf.bbox.add_box(&Bbox { min: lo, max: hi });

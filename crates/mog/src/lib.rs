@@ -19,12 +19,19 @@
 //! ([`scene::Flatten`] does the same while streaming, keeping only the
 //! definitions); [`measure`] gives exact extents and areas; [`geom`] the
 //! shared face geometry (normals, planarity as Radiance judges it, punching,
-//! triangulation, transforms). The filters' work lives here too, so a CAD
-//! exporter can call it without spawning a process: [`split`] (`mogsplit`),
-//! [`info`] (`moginfo`), [`share`] (`mogshare`), [`check`] (`mogcheck`); the
-//! binaries in `src/bin/` only parse arguments and map errors to exit codes.
-//! Errors of a tool run are [`error::Error`]: a located [`ReadError`], an
-//! I/O error or an invalid input.
+//! triangulation, transforms), pure geometry that knows no file format.
+//!
+//! The stages pass typed records ([`stream`]): a source is any iterator of
+//! `Result<Located, ReadError>` (the text reader, or records in memory), a
+//! sink is a [`stream::RecordSink`] (the text writer, or a `Vec`). The
+//! filters' work lives here, over that interface, so a CAD exporter can
+//! chain them in memory without spawning a process: [`filter::punch`]
+//! (`mogpunch`), [`filter::triangulate`] (`mogtri`), [`share`] (`mogshare`),
+//! [`split`] (`mogsplit`), [`info`] (`moginfo`), [`check`] (`mogcheck`). The
+//! binaries in `src/bin/` (feature `cli`, on by default) only parse
+//! arguments, wrap the stage in the text reader and writer and map errors to
+//! exit codes. Errors of a stage are [`error::Error`], an enum whose
+//! variants carry their location as data.
 //!
 //! A CAD exporter writes MOG like this:
 //!
@@ -72,9 +79,12 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+#![warn(missing_docs)]
+
 pub mod check;
 pub mod context;
 pub mod error;
+pub mod filter;
 pub mod geom;
 mod grammar;
 pub mod info;
@@ -84,6 +94,7 @@ pub mod record;
 pub mod scene;
 pub mod share;
 pub mod split;
+pub mod stream;
 pub mod write;
 
 pub use error::ReadError;

@@ -15,7 +15,9 @@ use std::f64::consts::PI;
 /// An axis-aligned box; empty until a point is added.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bbox {
+    /// Lower corner.
     pub min: DVec3,
+    /// Upper corner.
     pub max: DVec3,
 }
 
@@ -26,20 +28,24 @@ impl Default for Bbox {
 }
 
 impl Bbox {
+    /// The box of nothing: adding any point makes it that point.
     pub const EMPTY: Bbox = Bbox {
         min: DVec3::splat(f64::INFINITY),
         max: DVec3::splat(f64::NEG_INFINITY),
     };
 
+    /// True when nothing was added.
     pub fn is_empty(&self) -> bool {
         self.min.x > self.max.x
     }
 
+    /// Grows the box to hold a point.
     pub fn add_point(&mut self, p: DVec3) {
         self.min = self.min.min(p);
         self.max = self.max.max(p);
     }
 
+    /// Grows the box to hold another.
     pub fn add_box(&mut self, b: &Bbox) {
         if !b.is_empty() {
             self.min = self.min.min(b.min);

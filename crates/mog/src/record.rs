@@ -9,12 +9,16 @@ use std::sync::Arc;
 /// that an error found in `mog2rad` can still point at the input line.
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Loc {
+    /// The file name as given (`<stdin>`, `<generated>`, ...).
     pub file: Arc<str>,
+    /// Line, from 1 (0 for records made in code).
     pub line: u32,
+    /// Column, from 1.
     pub col: u32,
 }
 
 impl Loc {
+    /// A location `file:line:col`.
     pub fn new(file: impl Into<Arc<str>>, line: u32, col: u32) -> Loc {
         Loc {
             file: file.into(),
@@ -38,10 +42,15 @@ impl fmt::Display for Loc {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
 pub enum Units {
     #[default]
+    /// `m`.
     Metre,
+    /// `mm`.
     Millimetre,
+    /// `cm`.
     Centimetre,
+    /// `ft` (0.3048 m).
     Foot,
+    /// `in` (0.0254 m).
     Inch,
 }
 
@@ -66,6 +75,7 @@ impl Units {
             Units::Inch => "in",
         }
     }
+    /// The unit a token names (`m`, `mm`, `cm`, `ft`, `in`).
     pub fn from_token(s: &str) -> Option<Units> {
         Some(match s {
             "m" => Units::Metre,
@@ -82,17 +92,21 @@ impl Units {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
 pub enum UpAxis {
     #[default]
+    /// `up z`: Radiance's convention.
     Z,
+    /// `up y`: most mesh formats'.
     Y,
 }
 
 impl UpAxis {
+    /// The token used in the format.
     pub fn token(self) -> &'static str {
         match self {
             UpAxis::Z => "z",
             UpAxis::Y => "y",
         }
     }
+    /// The axis a token names (`z`, `y`, either case).
     pub fn from_token(s: &str) -> Option<UpAxis> {
         match s {
             "z" | "Z" => Some(UpAxis::Z),
@@ -106,12 +120,19 @@ impl UpAxis {
 /// definition: what the CAD file said, kept so a later stage can use it.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct MatInfo {
+    /// The material code the record describes.
     pub code: String,
+    /// Diffuse colour, linear RGB 0..1.
     pub colour: Option<[f64; 3]>,
+    /// Edge (line) colour, linear RGB 0..1.
     pub edge_colour: Option<[f64; 3]>,
+    /// Metalness 0..1.
     pub metallic: Option<f64>,
+    /// Roughness 0..1.
     pub roughness: Option<f64>,
+    /// Specular reflectance 0..1.
     pub specular: Option<f64>,
+    /// Transmission 0..1.
     pub transmission: Option<f64>,
     /// The material's name in the source file, when it differs from `code`.
     pub source: Option<String>,
@@ -121,32 +142,46 @@ pub struct MatInfo {
 /// "punched" faces). The front is where the outer loop runs anticlockwise.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Polygon {
+    /// The outer loop; its winding says which side is the front.
     pub outer: Vec<DVec3>,
+    /// Hole loops, each inside the outer loop.
     pub holes: Vec<Vec<DVec3>>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
+/// A sphere.
 pub struct Sphere {
+    /// Centre.
     pub centre: DVec3,
+    /// Radius.
     pub radius: f64,
 }
 
 /// A straight pipe.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cylinder {
+    /// Centre of the first end.
     pub p0: DVec3,
+    /// Centre of the second end.
     pub p1: DVec3,
+    /// Radius.
     pub radius: f64,
+    /// Closed by a disc at each end.
     pub capped: bool,
 }
 
 /// A cone frustum; one radius may be zero (a cone apex).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Reducer {
+    /// Centre of the first end.
     pub p0: DVec3,
+    /// Radius at the first end.
     pub r0: f64,
+    /// Centre of the second end.
     pub p1: DVec3,
+    /// Radius at the second end.
     pub r1: f64,
+    /// Closed by a disc at each end with a radius.
     pub capped: bool,
 }
 
@@ -165,21 +200,27 @@ pub struct Torus {
     pub pipe_radius: f64,
     /// Sweep angle in degrees, 0 < sweep <= 360.
     pub sweep_deg: f64,
+    /// Closed by a disc at each end.
     pub capped: bool,
 }
 
 /// A disc (inner radius 0) or ring facing `normal`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Disc {
+    /// Centre.
     pub centre: DVec3,
+    /// Normal (the front side).
     pub normal: DVec3,
+    /// Outer radius.
     pub radius: f64,
+    /// Inner radius (0 for a full disc).
     pub inner_radius: f64,
 }
 
 /// A vertex table; the `face` records after it index into it.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Vertices {
+    /// Vertex positions; faces index them from 0.
     pub positions: Vec<DVec3>,
     /// Present for every vertex or for none.
     pub normals: Option<Vec<DVec3>>,
@@ -190,12 +231,14 @@ pub struct Vertices {
 /// A face of the current vertex table: 0-based indices, anticlockwise front.
 #[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct Face {
+    /// Indices into the current vertex table, at least 3.
     pub indices: Vec<u32>,
 }
 
 /// A placed definition: p' = M p + t, rows of a 3x4 matrix.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Instance {
+    /// The definition placed.
     pub name: String,
     /// Row-major 3x4: `[m00 m01 m02 m03, m10 .., m20 ..]`.
     pub matrix: [f64; 12],
@@ -228,39 +271,65 @@ pub enum Record {
     /// A `#` line, text after the `#` kept exactly (including a leading space).
     Comment(String),
     // Header directives.
+    /// `units`: the length unit of the coordinates.
     Units(Units),
+    /// `up`: the up axis.
     Up(UpAxis),
+    /// `north`: degrees clockwise from +y.
     North(f64),
+    /// `origin`: where the model's 0 is, in the site's frame.
     Origin(DVec3),
     // Context.
+    /// `material CODE` for the records that follow.
     Material(String),
+    /// `object NAME` for the records that follow.
     Object(String),
+    /// `matinfo`: what the source file said of a material.
     MatInfo(MatInfo),
     // Surfaces.
+    /// `polygon`, with its `hole`s.
     Polygon(Polygon),
+    /// `sphere`.
     Sphere(Sphere),
+    /// `cylinder`: a pipe.
     Cylinder(Cylinder),
+    /// `reducer`: a truncated cone.
     Reducer(Reducer),
+    /// `torus`: a curved pipe.
     Torus(Torus),
+    /// `disc`.
     Disc(Disc),
+    /// `vertices`: a shared vertex table.
     Vertices(Vertices),
+    /// `face`: a polygon of the current vertex table.
     Face(Face),
     // Definitions and instances.
+    /// `define NAME`: starts a sub-model.
     Define(String),
+    /// `enddef`: ends it.
     EndDef,
+    /// `instance`: places a sub-model.
     Instance(Instance),
 }
 
 /// The kind of a record, as `mogsplit` and `moginfo` name it.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Kind {
+    /// Polygons.
     Polygons,
+    /// Spheres.
     Spheres,
+    /// Cylinders.
     Cylinders,
+    /// Reducers.
     Reducers,
+    /// Tori.
     Tori,
+    /// Discs.
     Discs,
+    /// Vertex tables with their faces.
     Meshes,
+    /// Instances.
     Instances,
 }
 
@@ -278,6 +347,7 @@ impl Kind {
             Kind::Instances => "instances",
         }
     }
+    /// Every kind, in file-name order.
     pub const ALL: [Kind; 8] = [
         Kind::Polygons,
         Kind::Spheres,
@@ -342,17 +412,22 @@ impl Record {
 /// A record with the place it was read from.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Located {
+    /// Where the record is.
     pub loc: Loc,
+    /// The record.
     pub record: Record,
 }
 
 /// The file-wide settings from the header directives.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Header {
+    /// The length unit.
     pub units: Units,
+    /// The up axis.
     pub up: UpAxis,
     /// Degrees clockwise from +Y to true north, seen from +up.
     pub north: f64,
+    /// Where the model's 0 is, in the site's frame (stream units).
     pub origin: DVec3,
 }
 

@@ -22,13 +22,25 @@ pub const INHERITED: &str = "";
 /// among the faces of one table).
 #[derive(Debug, Clone, PartialEq)]
 pub enum Geometry {
+    /// A polygon.
     Polygon(Polygon),
+    /// A sphere.
     Sphere(Sphere),
+    /// A cylinder.
     Cylinder(Cylinder),
+    /// A reducer.
     Reducer(Reducer),
+    /// A torus.
     Torus(Torus),
+    /// A disc.
     Disc(Disc),
-    Face { vertices: Arc<Vertices>, face: Face },
+    /// A mesh face with its vertex table.
+    Face {
+        /// The table the face indexes.
+        vertices: Arc<Vertices>,
+        /// The face.
+        face: Face,
+    },
 }
 
 impl Geometry {
@@ -46,6 +58,7 @@ impl Geometry {
         }
     }
 
+    /// The kind of record the surface is written as.
     pub fn kind(&self) -> Kind {
         match self {
             Geometry::Polygon(_) => Kind::Polygons,
@@ -62,27 +75,35 @@ impl Geometry {
 /// One surface with its context.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Surface {
+    /// Where the record is.
     pub loc: Loc,
     /// The material code; [`INHERITED`] inside a definition without one.
     pub material: String,
+    /// The object name.
     pub object: String,
+    /// The shape.
     pub geometry: Geometry,
 }
 
 /// An `instance` record with its context.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Placement {
+    /// Where the `instance` record is.
     pub loc: Loc,
     /// Given to the definition's surfaces that have no material of their own.
     pub material: String,
+    /// The object name.
     pub object: String,
+    /// The instance record.
     pub instance: Instance,
 }
 
 /// An element of the scene, in stream order.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Item {
+    /// A surface.
     Surface(Surface),
+    /// An instance to place.
     Placement(Placement),
     /// A comment, kept so a scene written back keeps them in place.
     Comment(String),
@@ -91,14 +112,18 @@ pub enum Item {
 /// A named sub-model (`define` .. `enddef`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Definition {
+    /// The name.
     pub name: String,
+    /// Where `define` is.
     pub loc: Loc,
+    /// The definition's items.
     pub items: Vec<Item>,
 }
 
 /// A whole MOG stream in memory.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Scene {
+    /// The header directives.
     pub header: Header,
     /// Comments before the first context or geometry record (provenance).
     pub comments: Vec<String>,
@@ -126,6 +151,7 @@ pub struct Builder {
 }
 
 impl Builder {
+    /// An empty builder.
     pub fn new() -> Builder {
         Builder::default()
     }
@@ -295,6 +321,7 @@ pub struct Flatten<I> {
 }
 
 impl<I: Iterator<Item = Result<Located, ReadError>>> Flatten<I> {
+    /// Placed surfaces of `records`.
     pub fn new(records: I) -> Flatten<I> {
         Flatten {
             records,
@@ -566,17 +593,16 @@ fn expand(
     Ok(())
 }
 
-/// Appends the instance to an error raised inside it, so the message says
-/// which placement made the bad surface.
-fn located_in(e: ReadError, p: &Placement, name: &str) -> ReadError {
-    if e.message.contains("(in instance") {
-        e
-    } else {
-        ReadError::new(
-            e.loc,
-            format!("{} (in instance of '{name}' at {})", e.message, p.loc),
-        )
+/// Records the instance on an error raised inside it, so the message says
+/// which placement made the bad surface (the innermost one is kept).
+fn located_in(mut e: ReadError, p: &Placement, name: &str) -> ReadError {
+    if e.placed_by.is_none() {
+        e.placed_by = Some(Box::new(crate::error::PlacedBy {
+            name: name.to_string(),
+            loc: p.loc.clone(),
+        }));
     }
+    e
 }
 
 fn resolve(material: &str, object: &str, parent: Option<(&str, &str)>) -> (String, String) {

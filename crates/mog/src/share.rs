@@ -20,13 +20,11 @@
 //! and counted.
 
 use crate::context::Context;
-use crate::error::Error;
-use crate::read::Reader;
+use crate::error::{Error, ReadError};
 use crate::record::*;
-use crate::write::Writer;
+use crate::stream::RecordSink;
 use glam::DVec3;
 use std::collections::HashMap;
-use std::io::{BufRead, Write};
 
 /// Settings of [`share`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -49,9 +47,13 @@ impl Default for ShareOptions {
 /// What a run changed, for the binary's report.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub struct ShareStats {
+    /// Hole-free polygons read.
     pub polygons_in: u64,
+    /// Their vertices.
     pub vertices_in: u64,
+    /// Vertices in the tables written.
     pub vertices_out: u64,
+    /// Tables written.
     pub tables: u64,
     /// Polygons that welding left with fewer than 3 distinct vertices: dropped.
     pub collapsed: u64,
@@ -64,7 +66,10 @@ pub struct ShareStats {
 /// The welding table of one run.
 struct Table {
     positions: Vec<DVec3>,
-    faces: Vec<Face>,
+    /// Each face with the location of the polygon it was.
+    faces: Vec<(Loc, Face)>,
+    /// Where the run started: the table's location.
+    loc: Option<Loc>,
     exact: HashMap<[u64; 3], u32>,
     grid: HashMap<[i64; 3], Vec<u32>>,
     tol: f64,
@@ -84,6 +89,7 @@ impl Table {
         Table {
             positions: Vec::new(),
             faces: Vec::new(),
+            loc: None,
             exact: HashMap::new(),
             grid: HashMap::new(),
             tol,
@@ -139,7 +145,7 @@ impl Table {
     }
 
     /// Adds a loop as a face; false when welding collapsed it.
-    fn add(&mut self, pts: &[DVec3]) -> bool {
+    fn add(&mut self, pts: &[DVec3], loc: &Loc) -> bool {
         let mut idx: Vec<u32> = Vec::with_capacity(pts.len());
         for &p in pts {
             let i = self.index(p);
@@ -156,75 +162,92 @@ impl Table {
         if distinct.len() < 3 {
             return false;
         }
-        self.faces.push(Face { indices: idx });
+        if self.loc.is_none() {
+            self.loc = Some(loc.clone());
+        }
+        self.faces.push((loc.clone(), Face { indices: idx }));
         true
     }
 
     /// Writes the table and its faces, if any; true when it wrote a table.
-    fn flush<W: Write>(&mut self, w: &mut Writer<W>, st: &mut ShareStats) -> Result<bool, Error> {
+    fn flush<S: RecordSink + ?Sized>(
+        &mut self,
+        w: &mut S,
+        loc: &Loc,
+        st: &mut ShareStats,
+    ) -> Result<bool, Error> {
         if self.faces.is_empty() {
             *self = Table::new(self.tol);
             return Ok(false);
         }
         st.tables += 1;
         st.vertices_out += self.positions.len() as u64;
-        w.write(&Record::Vertices(Vertices {
-            positions: std::mem::take(&mut self.positions),
-            normals: None,
-            uvs: None,
-        }))?;
-        for f in self.faces.drain(..) {
-            w.write(&Record::Face(f))?;
+        w.put(Located {
+            loc: self.loc.take().unwrap_or_else(|| loc.clone()),
+            record: Record::Vertices(Vertices {
+                positions: std::mem::take(&mut self.positions),
+                normals: None,
+                uvs: None,
+            }),
+        })?;
+        for (loc, f) in self.faces.drain(..) {
+            w.put(Located {
+                loc,
+                record: Record::Face(f),
+            })?;
         }
         *self = Table::new(self.tol);
         Ok(true)
     }
 }
 
-/// Rewrites polygons as mesh blocks (see the module docs).
-pub fn share<R: BufRead, W: Write>(
-    reader: Reader<R>,
-    w: &mut Writer<W>,
-    opts: &ShareOptions,
-) -> Result<ShareStats, Error> {
+/// Rewrites polygons as mesh blocks (see the module docs). Each face keeps
+/// its polygon's location, each table the location of its first polygon.
+pub fn share<I, S>(source: I, w: &mut S, opts: &ShareOptions) -> Result<ShareStats, Error>
+where
+    I: IntoIterator<Item = Result<Located, ReadError>>,
+    S: RecordSink + ?Sized,
+{
     let mut st = ShareStats::default();
     let mut table = Table::new(opts.tolerance);
     // The input's own vertex table, and whether the output's current table
     // is still it: a table this filter writes replaces it for the reader, so
     // the input's faces after one need their table written again.
-    let mut input_table: Option<Vertices> = None;
+    let mut input_table: Option<Located> = None;
     let mut output_has_it = false;
-    let mut outer: Option<(Option<Vertices>, bool)> = None;
-    for r in reader {
-        let Located { record, .. } = r?;
-        if let Record::Polygon(p) = &record {
+    let mut outer: Option<(Option<Located>, bool)> = None;
+    let mut last = Loc::generated();
+    for r in source {
+        let rec = r?;
+        if let Record::Polygon(p) = &rec.record {
             if p.holes.is_empty() {
                 st.polygons_in += 1;
                 st.vertices_in += p.outer.len() as u64;
                 if opts.max_vertices > 0
                     && table.positions.len() + p.outer.len() > opts.max_vertices
-                    && table.flush(w, &mut st)?
+                    && table.flush(w, &rec.loc, &mut st)?
                 {
                     output_has_it = false;
                 }
-                if !table.add(&p.outer) {
+                if !table.add(&p.outer, &rec.loc) {
                     st.collapsed += 1;
                 }
+                last = rec.loc;
                 continue;
             }
             st.with_holes += 1;
         }
-        if table.flush(w, &mut st)? {
+        if table.flush(w, &rec.loc, &mut st)? {
             output_has_it = false;
         }
-        match &record {
-            Record::Vertices(v) => {
-                input_table = Some(v.clone());
+        match &rec.record {
+            Record::Vertices(_) => {
+                input_table = Some(rec.clone());
                 output_has_it = true;
             }
             Record::Face(_) if !output_has_it => {
                 if let Some(v) = &input_table {
-                    w.write(&Record::Vertices(v.clone()))?;
+                    w.put(v.clone())?;
                     output_has_it = true;
                 }
             }
@@ -238,28 +261,33 @@ pub fn share<R: BufRead, W: Write>(
             Record::EndDef => (input_table, output_has_it) = outer.take().unwrap_or((None, false)),
             _ => {}
         }
-        w.write(&record)?;
+        last = rec.loc.clone();
+        w.put(rec)?;
     }
-    table.flush(w, &mut st)?;
+    table.flush(w, &last, &mut st)?;
+    w.finish()?;
     Ok(st)
 }
 
-/// Writes every mesh face as a polygon; drops the vertex tables.
-pub fn unshare<R: BufRead, W: Write>(
-    reader: Reader<R>,
-    w: &mut Writer<W>,
-) -> Result<ShareStats, Error> {
+/// Writes every mesh face as a polygon (keeping the face's location);
+/// drops the vertex tables.
+pub fn unshare<I, S>(source: I, w: &mut S) -> Result<ShareStats, Error>
+where
+    I: IntoIterator<Item = Result<Located, ReadError>>,
+    S: RecordSink + ?Sized,
+{
     let mut st = ShareStats::default();
     let mut ctx = Context::new();
-    for r in reader {
-        let Located { loc, record } = r?;
-        ctx.update(&record);
-        match &record {
+    for r in source {
+        let rec = r?;
+        ctx.update(&rec.record);
+        match &rec.record {
             Record::Vertices(v) => st.vertices_in += v.positions.len() as u64,
             Record::Face(f) => {
-                let outer = ctx
-                    .face_positions(f)
-                    .map_err(|m| Error::Invalid(format!("{loc}: {m}")))?;
+                let outer = ctx.face_positions(f).map_err(|message| Error::Invalid {
+                    loc: rec.loc.clone(),
+                    message,
+                })?;
                 if ctx
                     .vertices()
                     .is_some_and(|v| v.normals.is_some() || v.uvs.is_some())
@@ -267,20 +295,26 @@ pub fn unshare<R: BufRead, W: Write>(
                     st.attributes_lost += 1;
                 }
                 st.polygons_in += 1;
-                w.write(&Record::Polygon(Polygon {
-                    outer,
-                    holes: Vec::new(),
-                }))?;
+                w.put(Located {
+                    loc: rec.loc,
+                    record: Record::Polygon(Polygon {
+                        outer,
+                        holes: Vec::new(),
+                    }),
+                })?;
             }
-            _ => w.write(&record)?,
+            _ => w.put(rec)?,
         }
     }
+    w.finish()?;
     Ok(st)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::read::Reader;
+    use crate::write::Writer;
 
     fn run(text: &str, opts: ShareOptions) -> String {
         let mut w = Writer::new(Vec::new(), "# t").unwrap();

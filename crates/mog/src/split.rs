@@ -10,13 +10,12 @@
 //! closed and reopened for appending), so thousands of materials work too.
 
 use crate::context::Context;
-use crate::error::Error;
-use crate::read::Reader;
+use crate::error::{Error, ReadError};
 use crate::record::*;
 use crate::write::format_record;
 use std::collections::{BTreeMap, BTreeSet};
 use std::fs::{self, File, OpenOptions};
-use std::io::{BufRead, BufWriter, Write};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -101,8 +100,9 @@ impl Outs {
             let f = OpenOptions::new()
                 .append(true)
                 .open(&o.tmp_path)
-                .map_err(|e| {
-                    Error::Invalid(format!("{}: cannot reopen: {e}", o.tmp_path.display()))
+                .map_err(|e| Error::Path {
+                    path: o.tmp_path.clone(),
+                    message: format!("cannot reopen: {e}"),
                 })?;
             o.file = Some(BufWriter::with_capacity(1 << 16, f));
             self.open += 1;
@@ -138,12 +138,13 @@ fn put(o: &mut Out, buf: &mut String, rec: &Record) -> Result<(), Error> {
 /// `object` lines they need (vertex tables before their faces, definitions
 /// before their instances). A comment in the body goes with the record after
 /// it (trailing ones with the last record).
-pub fn split<R: BufRead>(reader: Reader<R>, opts: &SplitOptions) -> Result<Vec<PathBuf>, Error> {
-    fs::create_dir_all(&opts.dir).map_err(|e| {
-        Error::Invalid(format!(
-            "{}: cannot create directory: {e}",
-            opts.dir.display()
-        ))
+pub fn split<I>(source: I, opts: &SplitOptions) -> Result<Vec<PathBuf>, Error>
+where
+    I: IntoIterator<Item = Result<Located, ReadError>>,
+{
+    fs::create_dir_all(&opts.dir).map_err(|e| Error::Path {
+        path: opts.dir.clone(),
+        message: format!("cannot create directory: {e}"),
     })?;
     let mut outs = Outs {
         dir: opts.dir.clone(),
@@ -164,7 +165,7 @@ pub fn split<R: BufRead>(reader: Reader<R>, opts: &SplitOptions) -> Result<Vec<P
     let mut last: Option<(String, Kind)> = None;
     let mut buf = String::new();
 
-    for r in reader {
+    for r in source {
         let Located { record, .. } = r?;
         ctx.update(&record);
         if !body && (record.is_header() || matches!(record, Record::Comment(_))) {
@@ -267,8 +268,9 @@ pub fn split<R: BufRead>(reader: Reader<R>, opts: &SplitOptions) -> Result<Vec<P
         }
     }
     for o in outs.by_key.values() {
-        fs::rename(&o.tmp_path, &o.final_path).map_err(|e| {
-            Error::Invalid(format!("{}: cannot write: {e}", o.final_path.display()))
+        fs::rename(&o.tmp_path, &o.final_path).map_err(|e| Error::Path {
+            path: o.final_path.clone(),
+            message: format!("cannot write: {e}"),
         })?;
         names.push(o.final_path.clone());
     }
@@ -321,7 +323,10 @@ fn create(
         .create(true)
         .truncate(true)
         .open(&tmp_path)
-        .map_err(|e| Error::Invalid(format!("{}: cannot create: {e}", tmp_path.display())))?;
+        .map_err(|e| Error::Path {
+            path: tmp_path.clone(),
+            message: format!("cannot create: {e}"),
+        })?;
     outs.by_key.insert(
         key.clone(),
         Out {

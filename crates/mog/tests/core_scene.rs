@@ -98,9 +98,14 @@ fn cycles_and_non_uniform_scales_are_located_errors() {
         read("mog 1\ndefine a\nsphere 0 0 0 1\nenddef\ninstance a 1 0 0 0 0 1 0 0 0 0 0.5 0\n");
     let e = squashed.expand_instances().unwrap_err();
     assert_eq!(e.loc.to_string(), "<stdin>:3:1".replace("<stdin>", "n.mog"));
+    assert!(e.message.contains("non-uniformly"), "{e}");
+    let by = e.placed_by.as_ref().expect("the placing instance");
+    assert_eq!(
+        (by.name.as_str(), by.loc.to_string()),
+        ("a", "n.mog:5:1".into())
+    );
     assert!(
-        e.message.contains("non-uniformly")
-            && e.message.contains("(in instance of 'a' at n.mog:5:1)"),
+        e.to_string().ends_with("(in instance of 'a' at n.mog:5:1)"),
         "{e}"
     );
     // Polygons take any invertible affine map.

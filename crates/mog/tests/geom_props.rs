@@ -317,10 +317,10 @@ proptest! {
 fn filter(text: &str, keyhole: Option<bool>) -> String {
     let mut w = mog::write::Writer::new(Vec::new(), "# props").unwrap();
     let r = mog::read::Reader::new(text.as_bytes(), "p.mog");
-    let mut sink = |_: &str, m: &str| Err(m.to_string());
+    let mut sink = |_: &mog::error::Warning| Err(());
     match keyhole {
-        None => mog::geom::filter::triangulate_stream(r, &mut w, &mut sink).unwrap(),
-        Some(k) => mog::geom::filter::punch_stream(r, &mut w, k, &mut sink).unwrap(),
+        None => mog::filter::triangulate(r, &mut w, &mut sink).unwrap(),
+        Some(k) => mog::filter::punch(r, &mut w, k, &mut sink).unwrap(),
     };
     String::from_utf8(w.into_inner()).unwrap()
 }

@@ -103,7 +103,6 @@ fn run(args: &Args) -> Result<(), Failure> {
                     )?;
                 }
             }
-            w.finish()?;
             Ok(())
         },
     )

@@ -56,10 +56,10 @@ fn run(args: &Args) -> Result<(), Failure> {
         output,
         args.strict,
         |reader, writer, warnings, _| {
+            // A refused warning (--strict) comes back as the run's error.
             let mut sink =
-                |kind: &str, msg: &str| warnings.warn(kind, msg).map_err(|f| f.to_string());
-            mog::geom::filter::triangulate_stream(reader, writer, &mut sink)
-                .map_err(common::failure)?;
+                |w: &mog::error::Warning| warnings.warn(w.kind, &w.to_string()).map_err(|_| ());
+            mog::filter::triangulate(reader, writer, &mut sink).map_err(common::failure)?;
             Ok(())
         },
     )

@@ -10,8 +10,11 @@
 //! * [`punch`](mod@punch) checks and orders the loops of a face,
 //!   [`keyhole`](mod@keyhole) bridges holes into one loop, and
 //!   [`triangulate`](mod@triangulate) clips ears off that loop;
-//! * [`transform`](mod@transform) moves records by an affine matrix;
-//! * [`filter`] holds the streaming bodies of `mogpunch` and `mogtri`.
+//! * [`transform`](mod@transform) moves records by an affine matrix.
+//!
+//! Nothing here knows a file format or a stream: the streaming bodies of
+//! `mogpunch` and `mogtri` are in [`crate::filter`], over
+//! [`crate::stream`]'s sources and sinks.
 //!
 //! All faces are worked on in a 2D frame that drops the coordinate axis
 //! closest to the face normal, as Radiance's own `inface` does: the 2D
@@ -38,7 +41,6 @@
 //! assert_eq!(ring.len(), 4 + 4 + 2);
 //! ```
 
-pub mod filter;
 pub mod keyhole;
 pub mod predicates;
 pub mod punch;
@@ -104,7 +106,9 @@ pub fn polygon_area(poly: &Polygon) -> f64 {
 /// A plane `normal . p == offset`, `normal` of unit length.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Plane {
+    /// Unit normal.
     pub normal: DVec3,
+    /// Signed distance of the plane from the origin along the normal.
     pub offset: f64,
 }
 
@@ -256,8 +260,11 @@ pub fn wind_loop(points: &mut [DVec3], normal: DVec3, anticlockwise: bool) -> bo
 /// Where a point lies relative to a loop or face, decided exactly.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Containment {
+    /// Strictly inside.
     Inside,
+    /// On an edge or a vertex.
     Boundary,
+    /// Strictly outside.
     Outside,
 }
 
@@ -266,8 +273,11 @@ pub enum Containment {
 /// normal is anticlockwise in 2D, measured from a local origin.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame {
+    /// Index of the coordinate used as 2D x.
     pub xi: usize,
+    /// Index of the coordinate used as 2D y.
     pub yi: usize,
+    /// The local origin subtracted first.
     pub origin: DVec3,
 }
 

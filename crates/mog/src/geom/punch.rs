@@ -40,6 +40,7 @@ use std::fmt;
 /// Which loop of a face a message is about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash)]
 pub enum LoopId {
+    /// The outer loop.
     Outer,
     /// 0-based index into `Polygon::holes`; shown 1-based.
     Hole(usize),
@@ -56,6 +57,9 @@ impl fmt::Display for LoopId {
 
 /// What is wrong with a face. Display gives a lowercase message without a
 /// location; callers prefix the record's `file:line:col` and object name.
+/// The fields are what the message names: loops (`which`, `a`, `b`), a
+/// 1-based `vertex`, the point `near` which it happens.
+#[allow(missing_docs)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum FaceError {
     /// A loop with fewer than three points.

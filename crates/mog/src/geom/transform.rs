@@ -23,7 +23,10 @@ pub enum TransformError {
     /// The last row is not `0 0 0 1`.
     NotAffine,
     /// A curved primitive under a map that is not a similarity.
-    NonUniform { kind: &'static str },
+    NonUniform {
+        /// The primitive's keyword.
+        kind: &'static str,
+    },
 }
 
 impl fmt::Display for TransformError {

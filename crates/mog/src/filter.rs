@@ -1,5 +1,6 @@
-//! The streaming bodies of `mogpunch` and `mogtri`, as library functions so
-//! an exporter can run them without spawning a process.
+//! The streaming bodies of `mogpunch` and `mogtri`, as library functions
+//! over a record source and a [`RecordSink`], so an exporter can run them in
+//! memory without spawning a process (see [`crate::stream`]).
 //!
 //! Both read records one at a time and write each at once: memory holds one
 //! record and the current vertex table (which `face` records need), never
@@ -8,19 +9,11 @@
 //! run with a located error naming the record's object; legal but lossy
 //! input (a zero-area polygon or face) goes to the caller's warning sink.
 
-use super::punch::FaceError;
-use super::{keyhole, punch, triangulate_indices};
 use crate::context::Context;
-use crate::error::Error;
-use crate::read::Reader;
+use crate::error::{Error, ReadError, WarnSink, Warning};
+use crate::geom::{self, keyhole, triangulate_indices, FaceError};
 use crate::record::*;
-use crate::write::Writer;
-use std::io::{BufRead, Write};
-
-/// Receives a warning as (kind, message); kinds are short stable keys such
-/// as `zero-area`, messages carry `file:line:col: `. Returning `Err` (e.g.
-/// under `--strict`) stops the run with that message.
-pub type WarnSink<'a> = &'a mut dyn FnMut(&str, &str) -> Result<(), String>;
+use crate::stream::RecordSink;
 
 /// What a run did.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -33,63 +26,77 @@ pub struct Counts {
     pub zero_area: u64,
 }
 
-/// `file:line:col: polygon in object 'name'` (or without the object part
-/// before the first `object` record).
-fn subject(loc: &Loc, kind: &str, ctx: &Context) -> String {
-    if ctx.object().is_empty() {
-        format!("{loc}: {kind}")
-    } else {
-        format!("{loc}: {kind} in object '{}'", ctx.object())
+fn face_error(loc: &Loc, what: &'static str, ctx: &Context, error: FaceError) -> Error {
+    Error::Face {
+        loc: loc.clone(),
+        what,
+        object: ctx.object().to_string(),
+        error: Box::new(error),
     }
 }
 
-fn face_error(loc: &Loc, kind: &str, ctx: &Context, e: &FaceError) -> Error {
-    Error::Invalid(format!("{}: {e}", subject(loc, kind, ctx)))
+fn zero_area(loc: &Loc, what: &str, ctx: &Context, warn: WarnSink) -> Result<(), Error> {
+    let message = if ctx.object().is_empty() {
+        format!("{what} has zero area")
+    } else {
+        format!("{what} in object '{}' has zero area", ctx.object())
+    };
+    let w = Warning {
+        loc: loc.clone(),
+        kind: "zero-area",
+        message,
+    };
+    warn(&w).map_err(|()| Error::Refused(w))
 }
 
-fn write_err(e: std::io::Error) -> Error {
-    Error::Io(e)
+/// A located record for the sink.
+fn at(loc: &Loc, record: Record) -> Located {
+    Located {
+        loc: loc.clone(),
+        record,
+    }
 }
 
 /// `mogpunch`: checks each polygon's loops, assigns holes, winds outer loops
-/// anticlockwise and holes clockwise ([`super::punch()`]); an island inside a
-/// hole becomes a polygon of its own. With `keyhole`, each polygon with
+/// anticlockwise and holes clockwise ([`geom::punch()`]); an island inside a
+/// hole becomes a polygon of its own. With `keyhole_faces`, each polygon with
 /// holes is written as one loop joined to its holes by zero-width bridges
-/// ([`super::keyhole()`]). Zero-area polygons pass through with a warning.
-pub fn punch_stream<R: BufRead, W: Write>(
-    reader: Reader<R>,
-    out: &mut Writer<W>,
+/// ([`geom::keyhole()`]). Zero-area polygons pass through with a warning.
+/// Every record made keeps the location of the polygon it came from.
+pub fn punch<I, S>(
+    source: I,
+    out: &mut S,
     keyhole_faces: bool,
     warn: WarnSink,
-) -> Result<Counts, Error> {
+) -> Result<Counts, Error>
+where
+    I: IntoIterator<Item = Result<Located, ReadError>>,
+    S: RecordSink + ?Sized,
+{
     let mut ctx = Context::new();
     let mut n = Counts::default();
-    for r in reader {
-        let Located { loc, record } = r?;
-        ctx.update(&record);
-        let Record::Polygon(p) = &record else {
-            out.write(&record).map_err(write_err)?;
+    for r in source {
+        let rec = r?;
+        ctx.update(&rec.record);
+        let Record::Polygon(p) = &rec.record else {
+            out.put(rec)?;
             continue;
         };
         n.faces_in += 1;
-        let polys = match punch(p) {
+        let polys = match geom::punch(p) {
             Ok(v) => v,
             Err(FaceError::ZeroArea) => {
                 n.zero_area += 1;
-                warn(
-                    "zero-area",
-                    &format!("{} has zero area", subject(&loc, "polygon", &ctx)),
-                )
-                .map_err(Error::Invalid)?;
-                out.write(&record).map_err(write_err)?;
+                zero_area(&rec.loc, "polygon", &ctx, warn)?;
+                out.put(rec)?;
                 n.faces_out += 1;
                 continue;
             }
-            Err(e) => return Err(face_error(&loc, "polygon", &ctx, &e)),
+            Err(e) => return Err(face_error(&rec.loc, "polygon", &ctx, e)),
         };
         for q in polys {
             let q = if keyhole_faces && !q.holes.is_empty() {
-                let ring = keyhole(&q).map_err(|e| face_error(&loc, "polygon", &ctx, &e))?;
+                let ring = keyhole(&q).map_err(|e| face_error(&rec.loc, "polygon", &ctx, e))?;
                 Polygon {
                     outer: ring,
                     holes: Vec::new(),
@@ -97,76 +104,72 @@ pub fn punch_stream<R: BufRead, W: Write>(
             } else {
                 q
             };
-            out.write(&Record::Polygon(q)).map_err(write_err)?;
+            out.put(at(&rec.loc, Record::Polygon(q)))?;
             n.faces_out += 1;
         }
     }
-    out.finish().map_err(write_err)?;
+    out.finish()?;
     Ok(n)
 }
 
 /// `mogtri`: writes each polygon as triangles (3-vertex polygons, input
-/// vertices only, [`super::triangulate()`]) and each mesh `face` of more than
+/// vertices only, [`geom::triangulate()`]) and each mesh `face` of more than
 /// three vertices as 3-index faces of the same vertex table. Triangles
 /// pass through as written; zero-area polygons and faces are dropped with a
-/// warning.
-pub fn triangulate_stream<R: BufRead, W: Write>(
-    reader: Reader<R>,
-    out: &mut Writer<W>,
-    warn: WarnSink,
-) -> Result<Counts, Error> {
+/// warning. Every triangle keeps the location of the face it came from.
+pub fn triangulate<I, S>(source: I, out: &mut S, warn: WarnSink) -> Result<Counts, Error>
+where
+    I: IntoIterator<Item = Result<Located, ReadError>>,
+    S: RecordSink + ?Sized,
+{
     let mut ctx = Context::new();
     let mut n = Counts::default();
-    for r in reader {
-        let Located { loc, record } = r?;
-        ctx.update(&record);
-        match &record {
+    for r in source {
+        let rec = r?;
+        ctx.update(&rec.record);
+        match &rec.record {
             Record::Polygon(p) => {
                 n.faces_in += 1;
-                let all: Vec<glam::DVec3> = p
-                    .outer
-                    .iter()
-                    .chain(p.holes.iter().flatten())
-                    .copied()
-                    .collect();
                 match triangulate_indices(p) {
                     // A triangle stays as it was written (its first vertex first).
-                    Ok(tris) if tris.len() == 1 && all.len() == 3 => {
-                        out.write(&record).map_err(write_err)?;
+                    Ok(tris) if tris.len() == 1 && p.holes.is_empty() && p.outer.len() == 3 => {
+                        out.put(rec)?;
                         n.faces_out += 1;
                     }
                     Ok(tris) => {
+                        let all: Vec<glam::DVec3> = p
+                            .outer
+                            .iter()
+                            .chain(p.holes.iter().flatten())
+                            .copied()
+                            .collect();
                         for [a, b, c] in tris {
                             let t = Polygon {
                                 outer: vec![all[a], all[b], all[c]],
                                 holes: Vec::new(),
                             };
-                            out.write(&Record::Polygon(t)).map_err(write_err)?;
+                            out.put(at(&rec.loc, Record::Polygon(t)))?;
                             n.faces_out += 1;
                         }
                     }
                     Err(FaceError::ZeroArea) => {
                         n.zero_area += 1;
-                        warn(
-                            "zero-area",
-                            &format!("{} has zero area", subject(&loc, "polygon", &ctx)),
-                        )
-                        .map_err(Error::Invalid)?;
+                        zero_area(&rec.loc, "polygon", &ctx, warn)?;
                     }
-                    Err(e) => return Err(face_error(&loc, "polygon", &ctx, &e)),
+                    Err(e) => return Err(face_error(&rec.loc, "polygon", &ctx, e)),
                 }
             }
             Record::Face(f) => {
                 n.faces_in += 1;
                 let pos = ctx
                     .face_positions(f)
-                    .map_err(|m| Error::Invalid(format!("{}: {m}", subject(&loc, "face", &ctx))))?;
+                    .map_err(|m| face_invalid(&rec.loc, &ctx, m))?;
                 match triangulate_indices(&Polygon {
                     outer: pos,
                     holes: Vec::new(),
                 }) {
                     Ok(tris) if tris.len() == 1 && f.indices.len() == 3 => {
-                        out.write(&record).map_err(write_err)?;
+                        out.put(rec)?;
                         n.faces_out += 1;
                     }
                     Ok(tris) => {
@@ -174,42 +177,52 @@ pub fn triangulate_stream<R: BufRead, W: Write>(
                             let t = Face {
                                 indices: vec![f.indices[a], f.indices[b], f.indices[c]],
                             };
-                            out.write(&Record::Face(t)).map_err(write_err)?;
+                            out.put(at(&rec.loc, Record::Face(t)))?;
                             n.faces_out += 1;
                         }
                     }
                     Err(FaceError::ZeroArea) => {
                         n.zero_area += 1;
-                        warn(
-                            "zero-area",
-                            &format!("{} has zero area", subject(&loc, "face", &ctx)),
-                        )
-                        .map_err(Error::Invalid)?;
+                        zero_area(&rec.loc, "face", &ctx, warn)?;
                     }
-                    Err(e) => return Err(face_error(&loc, "face", &ctx, &e)),
+                    Err(e) => return Err(face_error(&rec.loc, "face", &ctx, e)),
                 }
             }
-            _ => out.write(&record).map_err(write_err)?,
+            _ => out.put(rec)?,
         }
     }
-    out.finish().map_err(write_err)?;
+    out.finish()?;
     Ok(n)
+}
+
+/// A face whose indices do not fit its table.
+fn face_invalid(loc: &Loc, ctx: &Context, m: String) -> Error {
+    let message = if ctx.object().is_empty() {
+        format!("face: {m}")
+    } else {
+        format!("face in object '{}': {m}", ctx.object())
+    };
+    Error::Invalid {
+        loc: loc.clone(),
+        message,
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::read::Reader;
+    use crate::write::Writer;
 
-    fn run(
-        f: impl Fn(Reader<&[u8]>, &mut Writer<Vec<u8>>, WarnSink) -> Result<Counts, Error>,
-        text: &str,
-    ) -> (String, Vec<String>, Result<Counts, Error>) {
+    type Stage = dyn Fn(Reader<&[u8]>, &mut Writer<Vec<u8>>, WarnSink) -> Result<Counts, Error>;
+
+    fn run(f: &Stage, text: &str) -> (String, Vec<String>, Result<Counts, Error>) {
         let mut w = Writer::new(Vec::new(), "# test").unwrap();
         let mut warnings = Vec::new();
         let res = f(
             Reader::new(text.as_bytes(), "t.mog"),
             &mut w,
-            &mut |_, m| {
+            &mut |m: &Warning| {
                 warnings.push(m.to_string());
                 Ok(())
             },
@@ -221,7 +234,7 @@ mod tests {
 
     #[test]
     fn punch_rewinds_holes_and_keeps_comments() {
-        let (out, w, res) = run(|r, o, s| punch_stream(r, o, false, s), SQUARE_WITH_HOLE);
+        let (out, w, res) = run(&|r, o, s| punch(r, o, false, s), SQUARE_WITH_HOLE);
         assert_eq!(
             res.unwrap(),
             Counts {
@@ -241,7 +254,7 @@ mod tests {
     fn triangulate_faces_of_a_mesh_by_index() {
         let text =
             "mog 1\nvertices 5\n0 0 0\n2 0 0\n2 2 0\n1 3 0\n0 2 0\nface 0 1 2 3 4\nface 0 1 2\n";
-        let (out, _, res) = run(|r, o, s| triangulate_stream(r, o, s), text);
+        let (out, _, res) = run(&|r, o, s| triangulate(r, o, s), text);
         assert_eq!(
             res.unwrap(),
             Counts {
@@ -259,13 +272,13 @@ mod tests {
     fn errors_name_place_and_object() {
         let text =
             "mog 1\nobject roof\npolygon 3\n0 0 0\n1 0 0\n0 1 0\nhole 3\n5 5 0\n6 5 0\n5 6 0\n";
-        let (_, _, res) = run(|r, o, s| triangulate_stream(r, o, s), text);
+        let (_, _, res) = run(&|r, o, s| triangulate(r, o, s), text);
         assert_eq!(
             res.unwrap_err().to_string(),
             "t.mog:3:1: polygon in object 'roof': hole 1 lies outside its face"
         );
         let (_, w, res) = run(
-            |r, o, s| triangulate_stream(r, o, s),
+            &|r, o, s| triangulate(r, o, s),
             "mog 1\npolygon 3\n0 0 0\n1 1 1\n2 2 2\n",
         );
         assert_eq!(res.unwrap().zero_area, 1);
