@@ -10,15 +10,16 @@
 //! Radiance's +Z up unless told to keep the input's), reached by one
 //! similarity transform `F` applied here and nowhere else.
 
-use crate::materials::{Materials, Opacity};
-use crate::radout::{PrimCounts, RadWriter};
+use crate::materials::{MaterialError, Materials, Opacity};
 use crate::torus::{self, Segmentation};
 use glam::{DMat3, DMat4, DVec3};
 use mog::{Face, Instance, Loc, Located, Polygon, Record, Units, UpAxis};
+use radscene::write::{PrimitiveSink, Writer};
+use radscene::Primitive;
 use std::collections::{BTreeMap, BTreeSet};
-use std::fmt::Write as _;
+use std::fmt::{self, Write as _};
 use std::fs::File;
-use std::io::{self, BufWriter, Write};
+use std::io::{self, BufWriter};
 use std::path::PathBuf;
 use std::sync::Arc;
 
@@ -62,10 +63,13 @@ pub struct DefsDir {
 /// Conversion options.
 #[derive(Debug, Clone, Default)]
 pub struct Options {
+    /// What the output's coordinates are.
     pub units: UnitsMode,
+    /// Which way is up in the output.
     pub up: UpMode,
     /// Put before every material code to make the modifier name.
     pub prefix: String,
+    /// How tori are cut into primitives.
     pub torus: Segmentation,
     /// The `-M` material table; `None` assumes every material opaque.
     pub materials: Option<Materials>,
@@ -76,19 +80,82 @@ pub struct Options {
     pub defs: Option<DefsDir>,
 }
 
-/// A conversion failure.
+/// A conversion failure; every variant about the input carries its
+/// location as data.
 #[derive(Debug)]
 pub enum Error {
-    /// Bad input: the message carries `file:line:col: ` itself.
-    Input(String),
+    /// The input is not valid MOG.
+    Read(mog::ReadError),
+    /// A record that reads but cannot be converted.
+    At {
+        /// Where the record is.
+        loc: Loc,
+        /// What is wrong, without the location.
+        message: String,
+        /// The instances that placed the record (innermost first), when it
+        /// failed inside an expanded definition.
+        placed_by: Vec<(String, Loc)>,
+    },
+    /// The `-M` material table does not fit the input.
+    Materials {
+        /// The `-M` file's name.
+        file: String,
+        /// What is wrong.
+        problem: MaterialProblem,
+    },
+    /// A definition file or its directory could not be written.
+    Path {
+        /// The file or directory.
+        path: PathBuf,
+        /// What failed.
+        message: String,
+    },
+    /// The caller's warning sink refused a warning (`--strict`).
+    Refused(Warning),
     /// Writing failed (a broken pipe among them).
     Io(io::Error),
 }
 
-impl std::fmt::Display for Error {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+/// What is wrong with the `-M` table.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MaterialProblem {
+    /// Codes used by the input's surfaces that the table does not define.
+    Undefined(Vec<String>),
+    /// A used code that is no material.
+    NotAMaterial(MaterialError),
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Error::Input(m) => f.write_str(m),
+            Error::Read(e) => e.fmt(f),
+            Error::At {
+                loc,
+                message,
+                placed_by,
+            } => {
+                write!(f, "{loc}: {message}")?;
+                for (name, at) in placed_by {
+                    write!(f, " (placed by the instance of '{name}' at {at})")?;
+                }
+                Ok(())
+            }
+            Error::Materials { file, problem } => match problem {
+                MaterialProblem::Undefined(missing) => write!(
+                    f,
+                    "{file}: {} material code{} used but not defined: {}",
+                    missing.len(),
+                    if missing.len() == 1 { "" } else { "s" },
+                    missing
+                        .iter()
+                        .map(|c| format!("'{c}'"))
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+                MaterialProblem::NotAMaterial(e) => write!(f, "{file}: {e}"),
+            },
+            Error::Path { path, message } => write!(f, "{}: {message}", path.display()),
+            Error::Refused(w) => write!(f, "{w} (--strict)"),
             Error::Io(e) => write!(f, "{e}"),
         }
     }
@@ -102,17 +169,183 @@ impl From<io::Error> for Error {
     }
 }
 
-fn at(loc: &Loc, msg: impl std::fmt::Display) -> Error {
-    Error::Input(format!("{loc}: {msg}"))
+impl From<mog::ReadError> for Error {
+    fn from(e: mog::ReadError) -> Self {
+        Error::Read(e)
+    }
+}
+
+impl Error {
+    /// True when the output went away (`mog2rad big.mog | head`).
+    pub fn is_broken_pipe(&self) -> bool {
+        matches!(self, Error::Io(e) if e.kind() == io::ErrorKind::BrokenPipe)
+    }
+}
+
+/// A lossy-but-legal record (dropped, or far from the origin): the caller
+/// counts it, prints it or, under `--strict`, refuses it.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Warning {
+    /// Where the record is; `None` for a finding about the whole scene.
+    pub loc: Option<Loc>,
+    /// A short stable key (`degenerate`, `zero-area`, `far-from-origin`).
+    pub kind: &'static str,
+    /// What was found, without the location.
+    pub message: String,
+}
+
+impl fmt::Display for Warning {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match &self.loc {
+            Some(l) => write!(f, "{l}: {}", self.message),
+            None => f.write_str(&self.message),
+        }
+    }
+}
+
+/// Where a conversion's warnings go; `Err(())` stops the run with
+/// [`Error::Refused`].
+pub type WarnSink<'a> = &'a mut dyn FnMut(&Warning) -> Result<(), ()>;
+
+fn at(loc: &Loc, msg: impl fmt::Display) -> Error {
+    Error::At {
+        loc: loc.clone(),
+        message: msg.to_string(),
+        placed_by: Vec::new(),
+    }
+}
+
+/// Primitive counts by Radiance type, in the order the trailer lists them.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct PrimCounts {
+    /// `polygon`s.
+    pub polygon: usize,
+    /// `sphere`s.
+    pub sphere: usize,
+    /// `cylinder`s.
+    pub cylinder: usize,
+    /// `cone`s.
+    pub cone: usize,
+    /// `ring`s.
+    pub ring: usize,
+    /// `!xform` lines placing a definition.
+    pub xform: usize,
+}
+
+impl PrimCounts {
+    /// All primitives and commands.
+    pub fn total(&self) -> usize {
+        self.polygon + self.sphere + self.cylinder + self.cone + self.ring + self.xform
+    }
+
+    /// Adds another run's counts.
+    pub fn add(&mut self, o: &PrimCounts) {
+        self.polygon += o.polygon;
+        self.sphere += o.sphere;
+        self.cylinder += o.cylinder;
+        self.cone += o.cone;
+        self.ring += o.ring;
+        self.xform += o.xform;
+    }
+}
+
+/// The geometric types the converter writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Kind {
+    Polygon,
+    Sphere,
+    Cylinder,
+    Cone,
+    Ring,
+}
+
+/// A sink with the counts of what went into it.
+struct Out<'s> {
+    sink: &'s mut dyn PrimitiveSink,
+    counts: PrimCounts,
+}
+
+impl Out<'_> {
+    fn comment(&mut self, text: &str) -> io::Result<()> {
+        self.sink.comment(text)
+    }
+}
+
+/// Fills the reused primitive and hands it to the sink.
+fn emit(
+    prim: &mut Primitive,
+    out: &mut Out<'_>,
+    loc: &Loc,
+    modifier: &str,
+    kind: Kind,
+    id: &str,
+    reals: impl IntoIterator<Item = f64>,
+) -> io::Result<()> {
+    // Most primitives have the modifier and type of the one before.
+    if prim.modifier != modifier {
+        prim.modifier.clear();
+        prim.modifier.push_str(modifier);
+    }
+    let ptype = match kind {
+        Kind::Polygon => "polygon",
+        Kind::Sphere => "sphere",
+        Kind::Cylinder => "cylinder",
+        Kind::Cone => "cone",
+        Kind::Ring => "ring",
+    };
+    if prim.ptype != ptype {
+        prim.ptype.clear();
+        prim.ptype.push_str(ptype);
+    }
+    prim.ident.clear();
+    prim.ident.push_str(id);
+    prim.rargs.clear();
+    prim.rargs.extend(reals);
+    if !Arc::ptr_eq(&prim.loc.file, &loc.file) {
+        prim.loc.file = loc.file.clone();
+    }
+    prim.loc.line = loc.line;
+    prim.loc.col = loc.col;
+    let c = &mut out.counts;
+    match kind {
+        Kind::Polygon => c.polygon += 1,
+        Kind::Sphere => c.sphere += 1,
+        Kind::Cylinder => c.cylinder += 1,
+        Kind::Cone => c.cone += 1,
+        Kind::Ring => c.ring += 1,
+    }
+    out.sink.primitive(prim)
+}
+
+/// Appends a running number.
+fn push_number(s: &mut String, mut n: usize) {
+    let mut tmp = [0u8; 20];
+    let mut i = tmp.len();
+    loop {
+        i -= 1;
+        tmp[i] = b'0' + (n % 10) as u8;
+        n /= 10;
+        if n == 0 {
+            break;
+        }
+    }
+    s.push_str(std::str::from_utf8(&tmp[i..]).expect("ascii digits"));
+}
+
+fn xyz(p: DVec3) -> [f64; 3] {
+    [p.x, p.y, p.z]
 }
 
 /// What a run did, for the header and the caller.
 #[derive(Debug, Clone, Default)]
 pub struct Report {
-    /// Input units and up axis as read.
+    /// Input units as read.
     pub input_units: Units,
+    /// Input up axis as read.
     pub input_up: UpAxis,
+    /// The input's `north` (degrees clockwise from +y), reported only.
     pub north: f64,
+    /// The input's `origin` (input units), reported only.
     pub origin: DVec3,
     /// The length scale applied: output = scale * input (1 with `--units keep`).
     pub scale: f64,
@@ -130,14 +363,17 @@ pub struct Report {
     pub keyholed: usize,
     /// Tori written as worms, and their total number of segments.
     pub worms: usize,
+    /// Segments of all worms.
     pub worm_segments: usize,
     /// Tori written as faceted surfaces, and their total number of facets.
     pub faceted: usize,
+    /// Facets of all faceted tori.
     pub facets: usize,
     /// Largest deviation from a true torus reached (output units).
     pub max_deviation: f64,
     /// Instances placed with `!xform`, and expanded (with the reasons).
     pub placed: usize,
+    /// Instances expanded, by reason.
     pub expanded: BTreeMap<String, usize>,
     /// Definition files written, by definition name.
     pub def_files: BTreeMap<String, String>,
@@ -180,17 +416,27 @@ struct DefFile {
 }
 
 /// The converter. Feed it records with [`Converter::record`], then call
-/// [`Converter::finish`].
-pub struct Converter<'a, W: Write> {
+/// [`Converter::finish`]. Primitives go to the sink as they are made; the
+/// comments around them are the provenance line, the upstream `#` lines and
+/// the header (units, up axis, north: what the input said) before the first
+/// primitive, and a trailer with the counts after the last.
+pub struct Converter<'a> {
     st: State<'a>,
-    out: RadWriter<W>,
+    out: Out<'a>,
+    provenance: Option<String>,
+    /// Comments before any other record (upstream provenance), and those
+    /// after a header directive but before the header was written.
+    leading: Vec<String>,
+    early: Vec<String>,
+    seen_other: bool,
+    header_written: bool,
 }
 
 /// Everything but the main writer, so that surfaces can be written to the
 /// main output or a definition file by the same code.
 struct State<'a> {
     opts: &'a Options,
-    warn: &'a mut dyn FnMut(&str, &str) -> Result<(), String>,
+    warn: WarnSink<'a>,
     /// Output frame: output = f * input (a similarity, no translation).
     f: DMat3,
     f_scale: f64,
@@ -211,13 +457,10 @@ struct State<'a> {
     /// file from that file's own directory, so references there are bare.
     in_def_file: bool,
     last_used: Option<Arc<str>>,
-    /// Text of the current vertex table's points, made once per vertex.
-    vtext: VertexText,
-    leading_comments: Vec<String>,
-    seen_body: bool,
     /// Reused buffers.
     pts: Vec<DVec3>,
-    idbuf: Vec<u8>,
+    idbuf: String,
+    prim: Primitive,
 }
 
 /// Makes a MOG object name safe as part of a Radiance identifier: ASCII
@@ -288,7 +531,7 @@ pub fn euler_xyz(q: &DMat3) -> (f64, f64, f64) {
 
 /// The `xform` options for a similarity `p' = s q p + t`.
 pub fn xform_args(s: f64, q: &DMat3, t: DVec3) -> String {
-    use crate::num::fmt_f64;
+    use radscene::num::fmt_f64;
     let (a, b, c) = euler_xyz(q);
     let mut o = String::new();
     for (flag, ang) in [("-rx", a), ("-ry", b), ("-rz", c)] {
@@ -305,15 +548,16 @@ pub fn xform_args(s: f64, q: &DMat3, t: DVec3) -> String {
     o
 }
 
-impl<'a, W: Write> Converter<'a, W> {
-    /// A converter writing primitives to `out`; `warn(kind, message)` is
-    /// called for every lossy-but-legal record and may stop the run (it
-    /// returns the error message, e.g. under `--strict`).
+impl<'a> Converter<'a> {
+    /// A converter handing primitives to `sink`; `provenance` (a whole `# ...`
+    /// line, e.g. `# mog2rad in.mog`) is written first when given.
+    /// `warn` gets every lossy-but-legal record and may stop the run.
     pub fn new(
         opts: &'a Options,
-        out: W,
-        warn: &'a mut dyn FnMut(&str, &str) -> Result<(), String>,
-    ) -> Converter<'a, W> {
+        sink: &'a mut dyn PrimitiveSink,
+        provenance: Option<&str>,
+        warn: WarnSink<'a>,
+    ) -> Converter<'a> {
         let mut st = State {
             opts,
             warn,
@@ -333,11 +577,17 @@ impl<'a, W: Write> Converter<'a, W> {
             inherit_tori: false,
             in_def_file: false,
             last_used: None,
-            vtext: VertexText::default(),
-            leading_comments: Vec::new(),
-            seen_body: false,
             pts: Vec::new(),
-            idbuf: Vec::new(),
+            idbuf: String::new(),
+            prim: Primitive {
+                modifier: String::new(),
+                ptype: String::new(),
+                ident: String::new(),
+                sargs: Vec::new(),
+                iargs: Vec::new(),
+                rargs: Vec::new(),
+                loc: radscene::Loc::generated(),
+            },
         };
         let mut top = st.material_scope(
             mog::context::DEFAULT_MATERIAL,
@@ -351,34 +601,61 @@ impl<'a, W: Write> Converter<'a, W> {
         st.update_frame();
         Converter {
             st,
-            out: RadWriter::new(out),
+            out: Out {
+                sink,
+                counts: PrimCounts::default(),
+            },
+            provenance: provenance.map(str::to_string),
+            leading: Vec::new(),
+            early: Vec::new(),
+            seen_other: false,
+            header_written: false,
         }
     }
 
-    /// The `#` lines that came before any other record (upstream provenance).
-    pub fn leading_comments(&self) -> &[String] {
-        &self.st.leading_comments
+    /// Writes the provenance, upstream comments and header, once, before
+    /// anything else.
+    fn header(&mut self) -> Result<(), Error> {
+        if self.header_written {
+            return Ok(());
+        }
+        self.header_written = true;
+        if let Some(p) = &self.provenance {
+            self.out.comment(p.strip_prefix('#').unwrap_or(p))?;
+        }
+        for c in self.leading.drain(..) {
+            self.out.sink.comment(&c)?;
+        }
+        for l in crate::header_lines(&self.st.report, self.st.opts) {
+            self.out.sink.comment(&l)?;
+        }
+        for c in self.early.drain(..) {
+            self.out.sink.comment(&c)?;
+        }
+        Ok(())
     }
 
     /// Handles one record of the stream, in order.
     pub fn record(&mut self, rec: &Located) -> Result<(), Error> {
-        let st = &mut self.st;
         let loc = &rec.loc;
-        if let Some((_, _, body)) = &mut st.capturing {
+        if let Some((_, _, body)) = &mut self.st.capturing {
             if let Record::EndDef = rec.record {
-                let (name, _, body) = st.capturing.take().expect("capturing");
-                st.defs.insert(name, Arc::new(body));
+                let (name, _, body) = self.st.capturing.take().expect("capturing");
+                self.st.defs.insert(name, Arc::new(body));
             } else {
                 body.push(rec.clone());
             }
             return Ok(());
         }
+        let st = &mut self.st;
         match &rec.record {
             Record::Comment(text) => {
-                if st.seen_body {
-                    self.out.line(&format!("#{text}"))?;
+                if self.header_written {
+                    self.out.sink.comment(text)?;
+                } else if self.seen_other {
+                    self.early.push(text.clone());
                 } else {
-                    st.leading_comments.push(format!("#{text}"));
+                    self.leading.push(text.clone());
                 }
                 return Ok(());
             }
@@ -405,6 +682,8 @@ impl<'a, W: Write> Converter<'a, W> {
             }
             Record::EndDef => return Err(at(loc, "'enddef' without 'define'")),
             _ => {
+                self.header()?;
+                let st = &mut self.st;
                 // Lend the scope out rather than clone it per record.
                 let mut scope = st.scope.take().expect("scope is back after every record");
                 let r = st.body(&mut scope, rec, None, &mut self.out);
@@ -412,15 +691,22 @@ impl<'a, W: Write> Converter<'a, W> {
                 r?;
             }
         }
-        st.seen_body = true;
+        self.seen_other = true;
         Ok(())
     }
 
-    /// Ends the run: checks the material table and returns the report and the sink.
-    pub fn finish(self) -> Result<(Report, W), Error> {
-        let Converter { st, out } = self;
+    /// Ends the run: checks the material table, writes the trailer (the
+    /// counts) and returns the report.
+    pub fn finish(mut self) -> Result<Report, Error> {
+        self.header()?;
+        let Converter { st, out, .. } = self;
+        let opts = st.opts;
         let report = st.finish(out.counts)?;
-        Ok((report, out.into_inner()?))
+        for l in crate::trailer_lines(&report, opts) {
+            out.sink.comment(&l)?;
+        }
+        out.sink.finish()?;
+        Ok(report)
     }
 }
 
@@ -472,35 +758,45 @@ impl<'a> State<'a> {
         q
     }
 
-    fn warn(&mut self, loc: &Loc, kind: &str, msg: impl std::fmt::Display) -> Result<(), Error> {
-        (self.warn)(kind, &format!("{loc}: {msg}")).map_err(Error::Input)
+    fn warn(
+        &mut self,
+        loc: Option<&Loc>,
+        kind: &'static str,
+        message: String,
+    ) -> Result<(), Error> {
+        let w = Warning {
+            loc: loc.cloned(),
+            kind,
+            message,
+        };
+        (self.warn)(&w).map_err(|()| Error::Refused(w))
     }
 
     fn drop_rec(
         &mut self,
         loc: &Loc,
-        reason: &str,
+        reason: &'static str,
         msg: impl std::fmt::Display,
     ) -> Result<(), Error> {
         *self.report.dropped.entry(reason.to_string()).or_insert(0) += 1;
-        self.warn(loc, reason, format_args!("{msg}; dropped"))
+        self.warn(Some(loc), reason, format!("{msg}; dropped"))
     }
 
     /// Builds `SAFE.N` into `idbuf`, N the next running number.
     fn new_id(&mut self, safe: &str) {
         self.next_id += 1;
         self.idbuf.clear();
-        self.idbuf.extend_from_slice(safe.as_bytes());
-        self.idbuf.push(b'.');
-        crate::num::push_usize(&mut self.idbuf, self.next_id);
+        self.idbuf.push_str(safe);
+        self.idbuf.push('.');
+        push_number(&mut self.idbuf, self.next_id);
     }
 
     /// The current identifier with `.suffix`.
-    fn id_with(&self, suffix: &str) -> Vec<u8> {
-        let mut v = Vec::with_capacity(self.idbuf.len() + 1 + suffix.len());
-        v.extend_from_slice(&self.idbuf);
-        v.push(b'.');
-        v.extend_from_slice(suffix.as_bytes());
+    fn id_with(&self, suffix: &str) -> String {
+        let mut v = String::with_capacity(self.idbuf.len() + 1 + suffix.len());
+        v.push_str(&self.idbuf);
+        v.push('.');
+        v.push_str(suffix);
         v
     }
 
@@ -531,12 +827,12 @@ impl<'a> State<'a> {
 
     /// A context, surface or instance record. `m` is the instance transform
     /// to apply first (input coordinates) when expanding an instance.
-    fn body<V: Write>(
+    fn body(
         &mut self,
         scope: &mut Scope,
         rec: &Located,
         m: Option<&DMat4>,
-        out: &mut RadWriter<V>,
+        out: &mut Out<'_>,
     ) -> Result<(), Error> {
         let loc = &rec.loc;
         match &rec.record {
@@ -602,12 +898,12 @@ impl<'a> State<'a> {
     }
 
     /// Writes one surface record (input coordinates) in the output frame.
-    fn surface<V: Write>(
+    fn surface(
         &mut self,
         scope: &Scope,
         loc: &Loc,
         rec: &Record,
-        out: &mut RadWriter<V>,
+        out: &mut Out<'_>,
     ) -> Result<(), Error> {
         let k = self.f_scale;
         let md: &str = &scope.modifier;
@@ -647,16 +943,17 @@ impl<'a> State<'a> {
                     pts.push(q);
                 }
                 if self.clean_face(&pts) {
-                    // The common case: a vertex's text is made once and
-                    // reused by every face that shares it.
                     self.note_use(scope);
                     self.new_id(&scope.safe);
-                    let f = self.f;
-                    self.vtext.prepare(verts, f, self.f_identity);
-                    let vt = &mut self.vtext;
-                    out.polygon_with(md, &self.idbuf, face.indices.len(), |k, buf| {
-                        vt.append(face.indices[k] as usize, buf)
-                    })?;
+                    emit(
+                        &mut self.prim,
+                        out,
+                        loc,
+                        md,
+                        Kind::Polygon,
+                        &self.idbuf,
+                        pts.iter().flat_map(|&p| xyz(p)),
+                    )?;
                     self.pts = pts;
                 } else {
                     self.polygon(scope, loc, pts, Vec::new(), out)?;
@@ -677,7 +974,15 @@ impl<'a> State<'a> {
                 let c = self.map(s.centre);
                 self.note_use(scope);
                 self.new_id(&scope.safe);
-                out.sphere(md, &self.idbuf, c, r)?;
+                emit(
+                    &mut self.prim,
+                    out,
+                    loc,
+                    md,
+                    Kind::Sphere,
+                    &self.idbuf,
+                    [c.x, c.y, c.z, r],
+                )?;
             }
             Record::Cylinder(cy) => {
                 let (p0, p1, r) = (self.map(cy.p0), self.map(cy.p1), cy.radius * k);
@@ -696,11 +1001,19 @@ impl<'a> State<'a> {
                 }
                 self.note_use(scope);
                 self.new_id(&scope.safe);
-                out.cylinder(md, &self.idbuf, p0, p1, r)?;
+                emit(
+                    &mut self.prim,
+                    out,
+                    loc,
+                    md,
+                    Kind::Cylinder,
+                    &self.idbuf,
+                    xyz(p0).into_iter().chain(xyz(p1)).chain([r]),
+                )?;
                 if cy.capped {
                     let axis = (p1 - p0).normalize();
-                    out.ring(md, &self.id_with("e0"), p0, -axis, 0.0, r)?;
-                    out.ring(md, &self.id_with("e1"), p1, axis, 0.0, r)?;
+                    self.ring(out, loc, md, "e0", p0, -axis, 0.0, r)?;
+                    self.ring(out, loc, md, "e1", p1, axis, 0.0, r)?;
                 }
             }
             Record::Reducer(rd) => {
@@ -736,23 +1049,34 @@ impl<'a> State<'a> {
                 self.new_id(&scope.safe);
                 if (r0 - r1).abs() <= FTINY {
                     // Radiance itself reads radii this close as a cylinder.
-                    out.cylinder(
+                    let r = if r0 == r1 { r0 } else { 0.5 * (r0 + r1) };
+                    emit(
+                        &mut self.prim,
+                        out,
+                        loc,
                         md,
+                        Kind::Cylinder,
                         &self.idbuf,
-                        p0,
-                        p1,
-                        if r0 == r1 { r0 } else { 0.5 * (r0 + r1) },
+                        xyz(p0).into_iter().chain(xyz(p1)).chain([r]),
                     )?;
                 } else {
-                    out.cone(md, &self.idbuf, p0, p1, r0, r1)?;
+                    emit(
+                        &mut self.prim,
+                        out,
+                        loc,
+                        md,
+                        Kind::Cone,
+                        &self.idbuf,
+                        xyz(p0).into_iter().chain(xyz(p1)).chain([r0, r1]),
+                    )?;
                 }
                 if rd.capped {
                     let axis = (p1 - p0).normalize();
                     if r0 > 0.0 {
-                        out.ring(md, &self.id_with("e0"), p0, -axis, 0.0, r0)?;
+                        self.ring(out, loc, md, "e0", p0, -axis, 0.0, r0)?;
                     }
                     if r1 > 0.0 {
-                        out.ring(md, &self.id_with("e1"), p1, axis, 0.0, r1)?;
+                        self.ring(out, loc, md, "e1", p1, axis, 0.0, r1)?;
                     }
                 }
             }
@@ -765,7 +1089,15 @@ impl<'a> State<'a> {
                 let n = (self.f * d.normal).normalize();
                 self.note_use(scope);
                 self.new_id(&scope.safe);
-                out.ring(md, &self.idbuf, c, n, ri, r)?;
+                emit(
+                    &mut self.prim,
+                    out,
+                    loc,
+                    md,
+                    Kind::Ring,
+                    &self.idbuf,
+                    xyz(c).into_iter().chain(xyz(n)).chain([ri, r]),
+                )?;
             }
             Record::Torus(t) => self.torus(scope, loc, t, out)?,
             other => {
@@ -776,6 +1108,52 @@ impl<'a> State<'a> {
             }
         }
         Ok(())
+    }
+
+    /// A ring `ID.suffix`: an end cap.
+    #[allow(clippy::too_many_arguments)]
+    fn ring(
+        &mut self,
+        out: &mut Out<'_>,
+        loc: &Loc,
+        md: &str,
+        suffix: &str,
+        c: DVec3,
+        n: DVec3,
+        r_in: f64,
+        r_out: f64,
+    ) -> io::Result<()> {
+        let id = self.id_with(suffix);
+        emit(
+            &mut self.prim,
+            out,
+            loc,
+            md,
+            Kind::Ring,
+            &id,
+            xyz(c).into_iter().chain(xyz(n)).chain([r_in, r_out]),
+        )
+    }
+
+    /// A polygon `id` of points `pts`.
+    fn poly(
+        &mut self,
+        out: &mut Out<'_>,
+        loc: &Loc,
+        md: &str,
+        id: Option<&str>,
+        pts: &[DVec3],
+    ) -> io::Result<()> {
+        let id = id.unwrap_or(&self.idbuf);
+        emit(
+            &mut self.prim,
+            out,
+            loc,
+            md,
+            Kind::Polygon,
+            id,
+            pts.iter().flat_map(|&p| xyz(p)),
+        )
     }
 
     /// True when a face needs none of [`State::polygon`]'s repairs: no
@@ -794,13 +1172,13 @@ impl<'a> State<'a> {
     }
 
     /// A polygon already in the output frame.
-    fn polygon<V: Write>(
+    fn polygon(
         &mut self,
         scope: &Scope,
         loc: &Loc,
         mut outer: Vec<DVec3>,
         holes: Vec<Vec<DVec3>>,
-        out: &mut RadWriter<V>,
+        out: &mut Out<'_>,
     ) -> Result<(), Error> {
         dedup_loop(&mut outer);
         if outer.len() < 3 {
@@ -825,7 +1203,7 @@ impl<'a> State<'a> {
         self.new_id(&scope.safe);
         if holes.is_empty() {
             if outer.len() == 3 || mog::geom::is_planar_for_radiance(&outer) {
-                let r = out.polygon(&scope.modifier, &self.idbuf, &outer);
+                let r = self.poly(out, loc, &scope.modifier, None, &outer);
                 self.pts = outer;
                 return Ok(r?);
             }
@@ -836,7 +1214,7 @@ impl<'a> State<'a> {
         match mog::geom::keyhole(&poly) {
             Ok(ring) if mog::geom::is_planar_for_radiance(&ring) => {
                 self.report.keyholed += 1;
-                out.polygon(&scope.modifier, &self.idbuf, &ring)?;
+                self.poly(out, loc, &scope.modifier, None, &ring)?;
                 Ok(())
             }
             Ok(_) => self.split(scope, loc, &poly, out),
@@ -848,12 +1226,12 @@ impl<'a> State<'a> {
     }
 
     /// A face Radiance would call non-planar: triangles of its best-fit-plane triangulation.
-    fn split<V: Write>(
+    fn split(
         &mut self,
         scope: &Scope,
         loc: &Loc,
         poly: &Polygon,
-        out: &mut RadWriter<V>,
+        out: &mut Out<'_>,
     ) -> Result<(), Error> {
         let tris = mog::geom::triangulate(poly).map_err(|e| {
             at(
@@ -867,17 +1245,17 @@ impl<'a> State<'a> {
         self.report.split += 1;
         for (k, t) in tris.iter().enumerate() {
             let id = self.id_with(&k.to_string());
-            out.polygon(&scope.modifier, &id, t)?;
+            self.poly(out, loc, &scope.modifier, Some(&id), t)?;
         }
         Ok(())
     }
 
-    fn torus<V: Write>(
+    fn torus(
         &mut self,
         scope: &Scope,
         loc: &Loc,
         t: &mog::Torus,
-        out: &mut RadWriter<V>,
+        out: &mut Out<'_>,
     ) -> Result<(), Error> {
         let k = self.f_scale;
         let moved = mog::Torus {
@@ -915,18 +1293,38 @@ impl<'a> State<'a> {
             for part in torus::worm(&f, n, t.capped) {
                 match part {
                     torus::WormPart::Sphere { i, centre } => {
-                        out.sphere(md, &self.id_with(&format!("s{i}")), centre, f.pipe)?
+                        let id = self.id_with(&format!("s{i}"));
+                        emit(
+                            &mut self.prim,
+                            out,
+                            loc,
+                            md,
+                            Kind::Sphere,
+                            &id,
+                            [centre.x, centre.y, centre.z, f.pipe],
+                        )?
                     }
                     torus::WormPart::Cylinder { i, p0, p1 } => {
-                        out.cylinder(md, &self.id_with(&format!("c{i}")), p0, p1, f.pipe)?
+                        let id = self.id_with(&format!("c{i}"));
+                        emit(
+                            &mut self.prim,
+                            out,
+                            loc,
+                            md,
+                            Kind::Cylinder,
+                            &id,
+                            xyz(p0).into_iter().chain(xyz(p1)).chain([f.pipe]),
+                        )?
                     }
                     torus::WormPart::Cap {
                         end,
                         centre,
                         normal,
-                    } => out.ring(
+                    } => self.ring(
+                        out,
+                        loc,
                         md,
-                        &self.id_with(&format!("e{end}")),
+                        &format!("e{end}"),
                         centre,
                         normal,
                         0.0,
@@ -946,19 +1344,20 @@ impl<'a> State<'a> {
             self.report.facets += quads.len();
             self.report.max_deviation = self.report.max_deviation.max(dev);
             for (j, q) in quads.iter().enumerate() {
-                out.polygon(md, &self.id_with(&format!("f{j}")), q)?;
+                let id = self.id_with(&format!("f{j}"));
+                self.poly(out, loc, md, Some(&id), q)?;
             }
         }
         Ok(())
     }
 
-    fn instance<V: Write>(
+    fn instance(
         &mut self,
         scope: &Scope,
         loc: &Loc,
         inst: &Instance,
         outer: Option<&DMat4>,
-        out: &mut RadWriter<V>,
+        out: &mut Out<'_>,
     ) -> Result<(), Error> {
         let body = self.defs.get(&inst.name).cloned().ok_or_else(|| {
             at(
@@ -997,8 +1396,8 @@ impl<'a> State<'a> {
         if let Some(why) = reason {
             *self.report.expanded.entry(why.to_string()).or_insert(0) += 1;
             if self.opts.defs.is_some() {
-                out.line(&format!(
-                    "# mog2rad: instance of '{}' at {loc} expanded: {why}",
+                out.comment(&format!(
+                    " mog2rad: instance of '{}' at {loc} expanded: {why}",
                     inst.name
                 ))?;
             }
@@ -1012,11 +1411,19 @@ impl<'a> State<'a> {
             for r in body.iter() {
                 self.body(&mut inner, r, Some(&m), out)
                     .map_err(|e| match e {
-                        Error::Input(msg) => Error::Input(format!(
-                            "{msg} (placed by the instance of '{}' at {loc})",
-                            inst.name
-                        )),
-                        io => io,
+                        Error::At {
+                            loc: l,
+                            message,
+                            mut placed_by,
+                        } => {
+                            placed_by.push((inst.name.clone(), loc.clone()));
+                            Error::At {
+                                loc: l,
+                                message,
+                                placed_by,
+                            }
+                        }
+                        other => other,
                     })?;
             }
             return Ok(());
@@ -1025,14 +1432,23 @@ impl<'a> State<'a> {
         let def = self.written[&inst.name].clone();
         self.report.placed += 1;
         self.new_id(&scope.safe);
-        let prefix = String::from_utf8_lossy(&self.idbuf).into_owned();
+        let prefix = self.idbuf.clone();
         if def.uses_inherit {
             if scope.code.is_none() {
                 self.inherit_used = true;
             } else {
                 self.note_use(scope);
             }
-            out.alias(&inherit_alias(&inst.name), &scope.modifier)?;
+            let alias = Primitive {
+                modifier: radscene::VOID_ID.to_string(),
+                ptype: radscene::ALIAS_KEY.to_string(),
+                ident: inherit_alias(&inst.name),
+                sargs: vec![scope.modifier.to_string()],
+                iargs: Vec::new(),
+                rargs: Vec::new(),
+                loc: rloc(loc),
+            };
+            out.sink.primitive(&alias)?;
         }
         if def.inherited_tori && scope.code.is_none() {
             self.inherit_tori = true;
@@ -1042,10 +1458,14 @@ impl<'a> State<'a> {
         } else {
             &def.reference
         };
-        out.command(&format!(
-            "xform -n {prefix}{} {reference}",
-            xform_args(s, &q, p.w_axis.truncate())
-        ))?;
+        out.counts.xform += 1;
+        out.sink.command(
+            &format!(
+                "xform -n {prefix}{} {reference}",
+                xform_args(s, &q, p.w_axis.truncate())
+            ),
+            &rloc(loc),
+        )?;
         Ok(())
     }
 
@@ -1069,17 +1489,21 @@ impl<'a> State<'a> {
                 file_name
             ))
         };
-        std::fs::create_dir_all(&defs.dir).map_err(|e| {
-            Error::Input(format!(
-                "{}: cannot create definition directory: {e}",
-                defs.dir.display()
-            ))
+        std::fs::create_dir_all(&defs.dir).map_err(|e| Error::Path {
+            path: defs.dir.clone(),
+            message: format!("cannot create definition directory: {e}"),
         })?;
-        let fh = File::create(&path)
-            .map_err(|e| Error::Input(format!("{}: cannot create: {e}", path.display())))?;
-        let mut w = RadWriter::new(BufWriter::new(fh));
-        w.line(&format!(
-            "# mog2rad: definition '{name}' of {}, placed by the scene's !xform lines",
+        let fh = File::create(&path).map_err(|e| Error::Path {
+            path: path.clone(),
+            message: format!("cannot create: {e}"),
+        })?;
+        let mut writer = Writer::new(BufWriter::new(fh));
+        let mut w = Out {
+            sink: &mut writer,
+            counts: PrimCounts::default(),
+        };
+        w.comment(&format!(
+            " mog2rad: definition '{name}' of {}, placed by the scene's !xform lines",
             loc.file
         ))?;
         let mut scope = Scope {
@@ -1112,7 +1536,7 @@ impl<'a> State<'a> {
         let (uses_inherit, inherited_tori) = (self.inherit_used, self.inherit_tori);
         (self.inherit_used, self.inherit_tori, self.in_def_file) = saved;
         self.report.def_prims.add(&w.counts);
-        w.into_inner()?;
+        writer.into_inner()?;
         self.report
             .def_files
             .insert(name.to_string(), path.display().to_string());
@@ -1141,21 +1565,19 @@ impl<'a> State<'a> {
                 .filter(|c| !m.is_defined(c))
                 .collect();
             if !missing.is_empty() {
-                return Err(Error::Input(format!(
-                    "{}: {} material code{} used but not defined: {}",
-                    self.opts.materials_name,
-                    missing.len(),
-                    if missing.len() == 1 { "" } else { "s" },
-                    missing
-                        .iter()
-                        .map(|c| format!("'{c}'"))
-                        .collect::<Vec<_>>()
-                        .join(", ")
-                )));
+                return Err(Error::Materials {
+                    file: self.opts.materials_name.clone(),
+                    problem: MaterialProblem::Undefined(
+                        missing.iter().map(|c| c.to_string()).collect(),
+                    ),
+                });
             }
             for c in &self.report.used {
                 if let Err(e) = m.opacity(c) {
-                    return Err(Error::Input(format!("{}: {e}", self.opts.materials_name)));
+                    return Err(Error::Materials {
+                        file: self.opts.materials_name.clone(),
+                        problem: MaterialProblem::NotAMaterial(e),
+                    });
                 }
             }
             self.report.unused = m
@@ -1167,9 +1589,9 @@ impl<'a> State<'a> {
         if self.report.max_coord >= FAR {
             let msg = format!(
                 "coordinates reach {} m from the origin; Radiance keeps about 1e-6 of the scene's size as its smallest detail (store the model near 0 with a MOG 'origin')",
-                crate::num::fmt_f64(self.report.max_coord)
+                radscene::num::fmt_f64(self.report.max_coord)
             );
-            (self.warn)("far-from-origin", &msg).map_err(Error::Input)?;
+            self.warn(None, "far-from-origin", msg)?;
         }
         self.report.prims = prims;
         Ok(self.report)
@@ -1219,50 +1641,12 @@ fn extent(pts: &[DVec3]) -> f64 {
     (hi - lo).max_element()
 }
 
-/// The printed text of each point of one vertex table, in the output frame,
-/// made on first use: a mesh vertex is shared by about six triangles, and
-/// printing floats is most of a converter's time.
-#[derive(Debug, Default)]
-struct VertexText {
-    /// The table the text is for (compared by `Arc` identity).
-    table: Option<Arc<Vec<DVec3>>>,
-    f: Option<DMat3>,
-    /// Per vertex: start and length in `arena`; length 0 = not made yet.
-    spans: Vec<(u32, u32)>,
-    arena: Vec<u8>,
-}
-
-impl VertexText {
-    fn prepare(&mut self, table: &Arc<Vec<DVec3>>, f: DMat3, identity: bool) {
-        if self.table.as_ref().is_some_and(|t| Arc::ptr_eq(t, table)) {
-            return;
-        }
-        self.table = Some(table.clone());
-        self.f = (!identity).then_some(f);
-        self.spans.clear();
-        self.spans.resize(table.len(), (0, 0));
-        self.arena.clear();
-    }
-
-    /// Appends the text of point `i` to `buf`.
-    fn append(&mut self, i: usize, buf: &mut Vec<u8>) {
-        let (mut start, mut len) = self.spans[i];
-        if len == 0 {
-            start = self.arena.len() as u32;
-            let p = self.table.as_ref().expect("prepared")[i];
-            let p = match self.f {
-                Some(f) => f * p,
-                None => p,
-            };
-            crate::num::push_f64(&mut self.arena, p.x);
-            self.arena.push(b' ');
-            crate::num::push_f64(&mut self.arena, p.y);
-            self.arena.push(b' ');
-            crate::num::push_f64(&mut self.arena, p.z);
-            len = self.arena.len() as u32 - start;
-            self.spans[i] = (start, len);
-        }
-        buf.extend_from_slice(&self.arena[start as usize..(start + len) as usize]);
+/// A MOG location as a Radiance primitive's.
+fn rloc(loc: &Loc) -> radscene::Loc {
+    radscene::Loc {
+        file: loc.file.clone(),
+        line: loc.line,
+        col: loc.col,
     }
 }
 

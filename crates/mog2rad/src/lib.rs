@@ -9,70 +9,95 @@
 //! not (see [`torus`]). Instances are placed with `!xform` of one file per
 //! definition when the transform is a similarity, else expanded.
 //!
-//! Shape: [`convert::Converter`] turns records into primitives one at a
-//! time (streaming); [`convert()`] wraps it for a whole stream and puts the
-//! header first, which needs the counts, so the body is spooled to a
-//! temporary file and copied after the header. The output format is
-//! described in `docs/formats/radiance-output.md`.
+//! Shape: [`convert::Converter`] turns located MOG records into typed
+//! Radiance primitives ([`radscene::Primitive`], each with the location of
+//! the record it came from) one at a time and hands them to a
+//! [`radscene::write::PrimitiveSink`]: the text writer for a `.rad` file, or
+//! a `Vec<Primitive>` that the bundled renderer builds its scene from, with
+//! no text in between. [`convert()`] runs a whole record source into a sink;
+//! [`convert_text`] is the `mog2rad` program's text-to-text form. The
+//! header (units, up axis, north) comes before the first primitive and the
+//! counts in a trailer after the last, so nothing is held back: the output
+//! streams as the input does. The output format is described in
+//! `docs/formats/radiance-output.md`.
+//!
+//! ```
+//! use mog::stream::located;
+//! use mog::{Record, Sphere};
+//! use glam::DVec3;
+//!
+//! let records = [
+//!     Record::Units(mog::Units::Millimetre),
+//!     Record::Material("white".into()),
+//!     Record::Sphere(Sphere { centre: DVec3::new(0.0, 0.0, 1000.0), radius: 250.0 }),
+//! ];
+//! let mut scene: Vec<radscene::Primitive> = Vec::new();
+//! let opts = mog2rad::Options::default();
+//! let report = mog2rad::convert(located("ball", records), &mut scene, &opts, None, &mut |_| Ok(()))?;
+//! assert_eq!(report.prims.sphere, 1);
+//! assert_eq!(scene[0].ptype, "sphere");
+//! assert_eq!(scene[0].rargs, vec![0.0, 0.0, 1.0, 0.25]); // metres
+//! assert_eq!(scene[0].loc.to_string(), "ball:3:1");
+//! # Ok::<(), mog2rad::Error>(())
+//! ```
+
+#![warn(missing_docs)]
 
 pub mod convert;
 pub mod materials;
-pub mod num;
-pub mod radout;
 pub mod torus;
 
-pub use convert::{Converter, DefsDir, Error, Options, Report, UnitsMode, UpMode};
-pub use materials::{Materials, Opacity};
+pub use convert::{
+    Converter, DefsDir, Error, MaterialProblem, Options, PrimCounts, Report, UnitsMode, UpMode,
+    WarnSink, Warning,
+};
+pub use materials::{MaterialError, Materials, Opacity};
 pub use torus::Segmentation;
 
-use std::io::{self, BufRead, Read, Seek, Write};
+use radscene::write::{PrimitiveSink, Writer};
+use std::io::{BufRead, Write};
 
-/// Converts a whole MOG stream: `provenance` (`# mog2rad args...`) first,
-/// then the upstream `#` lines, the header and the primitives. `warn(kind,
-/// message)` gets every counted warning and may stop the run.
-pub fn convert<R: BufRead>(
+/// Converts a whole record source into `sink`: `provenance` (a whole
+/// `# mog2rad args...` line) first when given, then the upstream `#` lines,
+/// the header, the primitives and the trailer. `warn` gets every counted
+/// warning and may stop the run.
+pub fn convert<I, S>(
+    source: I,
+    sink: &mut S,
+    opts: &Options,
+    provenance: Option<&str>,
+    warn: WarnSink,
+) -> Result<Report, Error>
+where
+    I: IntoIterator<Item = Result<mog::Located, mog::ReadError>>,
+    S: PrimitiveSink,
+{
+    let mut conv = Converter::new(opts, sink, provenance, warn);
+    for rec in source {
+        conv.record(&rec?)?;
+    }
+    conv.finish()
+}
+
+/// The `mog2rad` program's work: MOG text in, Radiance text out.
+pub fn convert_text<R: BufRead, W: Write>(
     input: R,
     input_name: &str,
-    out: &mut dyn Write,
+    out: W,
     opts: &Options,
     provenance: &str,
-    warn: &mut dyn FnMut(&str, &str) -> Result<(), String>,
+    warn: WarnSink,
 ) -> Result<Report, Error> {
-    let spool = tempfile::tempfile()?;
-    // The writer buffers 32 KiB itself: no BufWriter between it and the file.
-    let mut conv = Converter::new(opts, spool, warn);
-    for rec in mog::read::Reader::new(input, input_name) {
-        let rec = rec.map_err(|e| Error::Input(e.to_string()))?;
-        conv.record(&rec)?;
-    }
-    let leading = conv.leading_comments().to_vec();
-    let (report, spool) = conv.finish()?;
-    let mut spool = spool;
-    let mut head = String::new();
-    head.push_str(provenance);
-    head.push('\n');
-    for c in &leading {
-        head.push_str(c);
-        head.push('\n');
-    }
-    for l in header_lines(&report, opts) {
-        head.push_str(&l);
-        head.push('\n');
-    }
-    out.write_all(head.as_bytes())?;
-    spool.seek(io::SeekFrom::Start(0))?;
-    // Chunks larger than any BufWriter in `out` go straight through it.
-    let mut chunk = vec![0u8; 1 << 20];
-    loop {
-        let n = match spool.read(&mut chunk) {
-            Ok(0) => break,
-            Ok(n) => n,
-            Err(e) if e.kind() == io::ErrorKind::Interrupted => continue,
-            Err(e) => return Err(e.into()),
-        };
-        out.write_all(&chunk[..n])?;
-    }
-    out.flush()?;
+    // The writer buffers itself: no BufWriter between it and `out`.
+    let mut w = Writer::new(out);
+    let report = convert(
+        mog::read::Reader::new(input, input_name),
+        &mut w,
+        opts,
+        Some(provenance),
+        warn,
+    )?;
+    w.into_inner()?;
     Ok(report)
 }
 
@@ -89,9 +114,11 @@ fn count_list<'a>(items: impl IntoIterator<Item = (&'a str, usize)>) -> String {
     }
 }
 
-/// The header comment lines (each starting `# mog2rad: `) for a finished run.
+/// The header comment lines (each ` mog2rad: ...`, the text after the
+/// `#`): what the input's header said and what was assumed, known before
+/// the first primitive.
 pub fn header_lines(r: &Report, opts: &Options) -> Vec<String> {
-    use num::fmt_f64;
+    use radscene::num::fmt_f64;
     let mut h = Vec::new();
     let unit = match opts.units {
         UnitsMode::Metres => "m".to_string(),
@@ -122,27 +149,39 @@ pub fn header_lines(r: &Report, opts: &Options) -> Vec<String> {
             fmt_f64(r.origin.z)
         ));
     }
-    match &opts.materials {
-        None => h.push("materials: not given (no -M): every material assumed opaque".to_string()),
-        Some(_) => {
-            let non: Vec<String> = r
-                .non_opaque
-                .iter()
-                .map(|(c, t)| format!("{c} ({t})"))
-                .collect();
-            h.push(format!(
-                "materials: from {}; {} used, non-opaque: {}",
-                opts.materials_name,
-                r.used.len(),
-                if non.is_empty() {
-                    "none".to_string()
-                } else {
-                    non.join(", ")
-                }
-            ));
-            if !r.unused.is_empty() {
-                h.push(format!("materials unused: {}", r.unused.join(" ")));
+    if opts.materials.is_none() {
+        h.push("materials: not given (no -M): every material assumed opaque".to_string());
+    }
+    h.into_iter().map(|l| format!(" mog2rad: {l}")).collect()
+}
+
+/// The trailer comment lines (each ` mog2rad: ...`) of a finished run:
+/// the materials used and what was written, dropped, split and placed.
+pub fn trailer_lines(r: &Report, opts: &Options) -> Vec<String> {
+    use radscene::num::fmt_f64;
+    let mut h = Vec::new();
+    let unit = match opts.units {
+        UnitsMode::Metres => "m".to_string(),
+        UnitsMode::Keep => r.input_units.token().to_string(),
+    };
+    if opts.materials.is_some() {
+        let non: Vec<String> = r
+            .non_opaque
+            .iter()
+            .map(|(c, t)| format!("{c} ({t})"))
+            .collect();
+        h.push(format!(
+            "materials: from {}; {} used, non-opaque: {}",
+            opts.materials_name,
+            r.used.len(),
+            if non.is_empty() {
+                "none".to_string()
+            } else {
+                non.join(", ")
             }
+        ));
+        if !r.unused.is_empty() {
+            h.push(format!("materials unused: {}", r.unused.join(" ")));
         }
     }
     h.push(format!(
@@ -201,5 +240,5 @@ pub fn header_lines(r: &Report, opts: &Options) -> Vec<String> {
             h.push(format!("definition {name}: {path}"));
         }
     }
-    h.into_iter().map(|l| format!("# mog2rad: {l}")).collect()
+    h.into_iter().map(|l| format!(" mog2rad: {l}")).collect()
 }

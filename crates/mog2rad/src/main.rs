@@ -101,7 +101,10 @@ fn run(args: Args) -> Result<(), Failure> {
             let text = std::fs::read_to_string(p)
                 .map_err(|e| cliutil::input_error(format!("{name}: cannot read: {e}")))?;
             (
-                Some(Materials::parse(&text, &name).map_err(cliutil::input_error)?),
+                Some(
+                    Materials::parse(&text, &name)
+                        .map_err(|e| cliutil::input_error(e.to_string()))?,
+                ),
                 name,
             )
         }
@@ -131,14 +134,15 @@ fn run(args: Args) -> Result<(), Failure> {
     let (name, input) = cliutil::open_input(args.file.as_deref())?;
     let mut out = Output::create(args.output.as_deref())?;
     let mut warnings = Warnings::new("mog2rad", args.strict);
-    let mut warn = |kind: &str, msg: &str| warnings.warn(kind, msg).map_err(|f| f.to_string());
+    // A refused warning (--strict) comes back as the run's error.
+    let mut warn = |w: &mog2rad::Warning| warnings.warn(w.kind, &w.to_string()).map_err(|_| ());
     let provenance = cliutil::provenance_line("mog2rad");
-    let result = mog2rad::convert(input, &name, &mut out, &opts, &provenance, &mut warn);
+    let result = mog2rad::convert_text(input, &name, &mut out, &opts, &provenance, &mut warn);
     warnings.summarize();
     match result {
         Ok(_) => out.finish(),
-        Err(mog2rad::Error::Input(m)) => Err(Failure::Input(m)),
         Err(mog2rad::Error::Io(e)) => Err(Failure::from(e)),
+        Err(e) => Err(Failure::Input(e.to_string())),
     }
 }
 

@@ -18,16 +18,58 @@
 //! exactly those `oconv` accepts.
 
 use std::collections::BTreeMap;
+use std::fmt;
 
 /// One modifier definition from the material file.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MaterialDef {
+    /// Its own modifier.
     pub modifier: String,
+    /// Its Radiance type.
     pub typ: String,
+    /// Its string arguments.
     pub strings: Vec<String>,
-    /// `file:line:col` of the definition.
-    pub loc: String,
+    /// Where the definition is.
+    pub loc: radscene::Loc,
 }
+
+/// Why a code has no opacity.
+#[derive(Debug, Clone, PartialEq)]
+pub enum MaterialError {
+    /// Aliases naming each other.
+    AliasLoop {
+        /// A code on the loop.
+        code: String,
+    },
+    /// The code is not defined in the file.
+    Undefined {
+        /// The code.
+        code: String,
+    },
+    /// The code names a pattern, texture or other non-material.
+    NotAMaterial {
+        /// The code.
+        code: String,
+        /// Its Radiance type.
+        typ: String,
+        /// Where it is defined.
+        loc: radscene::Loc,
+    },
+}
+
+impl fmt::Display for MaterialError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            MaterialError::AliasLoop { code } => write!(f, "alias loop through '{code}'"),
+            MaterialError::Undefined { code } => write!(f, "material '{code}' is not defined"),
+            MaterialError::NotAMaterial { code, typ, loc } => {
+                write!(f, "'{code}' ({loc}) is a '{typ}', not a material")
+            }
+        }
+    }
+}
+
+impl std::error::Error for MaterialError {}
 
 /// The material table of a `-M` file.
 #[derive(Debug, Clone, Default)]
@@ -67,6 +109,7 @@ const MIXTURES: &[&str] = &["mixfunc", "mixdata", "mixtext", "mixpict"];
 /// How a material code resolves.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Opacity {
+    /// Only reflects: overlaps are invisible.
     Opaque,
     /// Not opaque, with the Radiance type that makes it so.
     NonOpaque(String),
@@ -75,8 +118,8 @@ pub enum Opacity {
 impl Materials {
     /// Reads Radiance primitives from `text`; `file` names it in messages.
     /// Surfaces in the file are allowed (a lamp's geometry) and ignored.
-    pub fn parse(text: &str, file: &str) -> Result<Materials, String> {
-        let prims = radscene::parse_str(text, file).map_err(|e| e.to_string())?;
+    pub fn parse(text: &str, file: &str) -> Result<Materials, radscene::ParseError> {
+        let prims = radscene::parse_str(text, file)?;
         let mut m = Materials::default();
         for p in prims {
             if radscene::is_surface_type(&p.ptype) {
@@ -86,13 +129,14 @@ impl Materials {
                 modifier: p.modifier,
                 typ: p.ptype,
                 strings: p.sargs,
-                loc: p.loc.to_string(),
+                loc: p.loc,
             };
             m.defs.insert(p.ident, def);
         }
         Ok(m)
     }
 
+    /// True when the file defines `code`.
     pub fn is_defined(&self, code: &str) -> bool {
         self.defs.contains_key(code)
     }
@@ -104,18 +148,18 @@ impl Materials {
 
     /// Whether surfaces of `code` may overlap. `Err` when `code` is not a
     /// material (undefined, or a pattern or texture).
-    pub fn opacity(&self, code: &str) -> Result<Opacity, String> {
+    pub fn opacity(&self, code: &str) -> Result<Opacity, MaterialError> {
         self.opacity_depth(code, 0)
     }
 
-    fn opacity_depth(&self, code: &str, depth: usize) -> Result<Opacity, String> {
+    fn opacity_depth(&self, code: &str, depth: usize) -> Result<Opacity, MaterialError> {
         if depth > 64 {
-            return Err(format!("alias loop through '{code}'"));
+            return Err(MaterialError::AliasLoop { code: code.into() });
         }
         let d = self
             .defs
             .get(code)
-            .ok_or_else(|| format!("material '{code}' is not defined"))?;
+            .ok_or_else(|| MaterialError::Undefined { code: code.into() })?;
         let t = d.typ.as_str();
         if t == "alias" {
             return self.opacity_depth(&d.strings[0], depth + 1);
@@ -137,7 +181,11 @@ impl Materials {
             }
             return Ok(Opacity::Opaque);
         }
-        Err(format!("'{code}' ({}) is a '{t}', not a material", d.loc))
+        Err(MaterialError::NotAMaterial {
+            code: code.into(),
+            typ: t.into(),
+            loc: d.loc.clone(),
+        })
     }
 }
 
@@ -160,8 +208,20 @@ red polygon p 0 0 9 0 0 0 1 0 0 0 1 0\n";
         assert_eq!(m.opacity("lamp"), Ok(Opacity::NonOpaque("light".into())));
         assert_eq!(m.opacity("mixed"), Ok(Opacity::NonOpaque("glass".into())));
         assert_eq!(m.opacity("solid"), Ok(Opacity::Opaque));
-        assert!(m.opacity("pat").unwrap_err().contains("not a material"));
-        assert!(m.opacity("nothing").unwrap_err().contains("not defined"));
+        let e = m.opacity("pat").unwrap_err();
+        assert!(
+            matches!(&e, MaterialError::NotAMaterial { typ, loc, .. } if typ == "brightfunc" && loc.line == 15)
+        );
+        assert_eq!(
+            e.to_string(),
+            "'pat' (lib.mat:15:1) is a 'brightfunc', not a material"
+        );
+        assert_eq!(
+            m.opacity("nothing"),
+            Err(MaterialError::Undefined {
+                code: "nothing".into()
+            })
+        );
         assert!(!m.is_defined("p"), "surfaces are not materials");
         assert_eq!(m.names().count(), 8);
     }
@@ -170,11 +230,12 @@ red polygon p 0 0 9 0 0 0 1 0 0 0 1 0\n";
     fn bad_files_are_located() {
         let e = Materials::parse("void plastic red\n0\n0\nfive 1 2 3 4 5\n", "x.mat").unwrap_err();
         assert_eq!(
-            e,
+            e.to_string(),
             "x.mat:4:1: expected the number of real arguments for 'red', found 'five'"
         );
+        assert_eq!((e.loc.line, e.loc.col), (4, 1));
         let e = Materials::parse("void plastik red 0 0 0\n", "x.mat").unwrap_err();
-        assert!(e.starts_with("x.mat:1:") && e.contains("plastik"), "{e}");
+        assert!(e.loc.line == 1 && e.message.contains("plastik"), "{e}");
         assert!(Materials::parse("void plastic red 0 0 5 1 1\n", "x.mat").is_err());
     }
 }

@@ -43,11 +43,17 @@ impl Default for Segmentation {
 /// The torus's own frame: centre, unit start direction `u`, `v = w x u`, unit axis `w`.
 #[derive(Debug, Clone, Copy)]
 pub struct Frame {
+    /// Centre of the bend.
     pub centre: DVec3,
+    /// Unit direction from the centre to the start of the centre line.
     pub u: DVec3,
+    /// `w x u`.
     pub v: DVec3,
+    /// Unit axis of the bend.
     pub w: DVec3,
+    /// Bend radius.
     pub bend: f64,
+    /// Pipe radius.
     pub pipe: f64,
     /// Sweep in radians.
     pub sweep: f64,
@@ -169,7 +175,9 @@ pub fn facet_deviation(f: &Frame, n: usize, m: usize) -> f64 {
     sag(f.bend + f.pipe, f.sweep / n as f64) + sag(f.pipe, 2.0 * PI / m as f64)
 }
 
-/// One primitive of a worm, in genworm's order.
+/// One primitive of a worm, in genworm's order (the fields are its
+/// number, centres and normal).
+#[allow(missing_docs)]
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum WormPart {
     /// `sphere` number `i` on joint `i`.

@@ -45,8 +45,8 @@ fn check(name: &str, mog: &str, materials: Option<&Path>) {
         opts.materials_name = p.display().to_string();
     }
     let mut out = Vec::new();
-    let mut warn = |_: &str, _: &str| Ok(());
-    let report = mog2rad::convert(
+    let mut warn = |_: &mog2rad::Warning| Ok(());
+    let report = mog2rad::convert_text(
         mog.as_bytes(),
         name,
         &mut out,

@@ -23,6 +23,34 @@
 //!
 //! Nothing here prints, exits or panics on bad input: every failure is a
 //! [`ParseError`] that displays as `file:line:col: message`.
+//!
+//! [`Primitive`] is the toolchain's one model of a Radiance primitive: the
+//! parser makes it from text, converters such as mog2rad make it from
+//! geometry, the bundled renderer builds its scene from a slice of them, and
+//! [`write::Writer`] prints them (fast, shortest round-trip reals). Producers
+//! hand primitives to a [`write::PrimitiveSink`], so the same code writes a
+//! `.rad` file or fills a `Vec<Primitive>` for rendering in memory:
+//!
+//! ```
+//! let text = "void plastic white\n0\n0\n5 .8 .8 .8 0 0\n\nwhite sphere ball\n0\n0\n4 0 0 1 .25\n";
+//! let prims = radscene::parse_str(text, "ball.rad")?;
+//! assert_eq!(prims[1].ptype, "sphere");
+//! assert_eq!(prims[1].loc.to_string(), "ball.rad:6:1");
+//! radscene::check_modifiers(&prims)?;
+//! // And back to text, in the writer's layout.
+//! let mut w = radscene::write::Writer::new(Vec::new());
+//! for p in &prims {
+//!     radscene::write::PrimitiveSink::primitive(&mut w, p)?;
+//! }
+//! let again = String::from_utf8(w.into_inner()?).unwrap();
+//! assert!(again.ends_with("\nwhite sphere ball\n0\n0\n4 0 0 1 0.25\n"));
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+#![warn(missing_docs)]
+
+pub mod num;
+pub mod write;
 
 use std::collections::HashMap;
 use std::fmt;
@@ -37,8 +65,26 @@ pub struct Loc {
     /// The file name as given, or `!command` for a command's output, or
     /// `<stdin>`.
     pub file: Arc<str>,
+    /// Line, from 1; 0 for the whole file or a primitive made in code.
     pub line: u32,
+    /// Column, from 1.
     pub col: u32,
+}
+
+impl Loc {
+    /// A location `file:line:col`.
+    pub fn new(file: impl Into<Arc<str>>, line: u32, col: u32) -> Loc {
+        Loc {
+            file: file.into(),
+            line,
+            col,
+        }
+    }
+
+    /// The location of a primitive made in code rather than read.
+    pub fn generated() -> Loc {
+        Loc::new("<generated>", 0, 0)
+    }
 }
 
 impl fmt::Display for Loc {
@@ -58,10 +104,13 @@ pub struct Primitive {
     pub modifier: String,
     /// The type (`polygon`, `plastic`, ..., or `alias`).
     pub ptype: String,
+    /// The identifier (the name a modifier is referred to by).
     pub ident: String,
     /// String arguments; for an `alias`, the one referenced identifier.
     pub sargs: Vec<String>,
+    /// Integer arguments.
     pub iargs: Vec<i64>,
+    /// Real arguments.
     pub rargs: Vec<f64>,
     /// Where the modifier word starts.
     pub loc: Loc,
@@ -145,6 +194,7 @@ fn quote(s: &str) -> String {
 /// A located error: displays as `file:line:col: message`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParseError {
+    /// Where the problem is.
     pub loc: Loc,
     /// Lowercase, no trailing period, offending token quoted.
     pub message: String,

@@ -4,7 +4,7 @@
 //!
 //! Printing floats is most of a converter's work (obj2rad spends its time in
 //! `printf`), so this goes through `zmij` (Schubfach, no allocation) rather
-//! than `core::fmt`.
+//! than `core::fmt`. [`crate::write::Writer`] prints every real with it.
 
 /// Appends the text of `x` to `out`. `x` must be finite: the converter checks
 /// every value it computes before printing it.
