@@ -1,0 +1,317 @@
+//! What a CAD exporter does with the toolchain as a library: every stage of
+//! the thesis's pipeline, chained in memory, with no text and no process.
+//!
+//! ```text
+//!  room()  ──► mog::filter::punch ──► mog::filter::triangulate ──► mog::share::share
+//!  (MOG records)     Vec<Located>            Vec<Located>                Vec<Located>
+//!                                                                            │
+//!  materials() + sky(genrad) + mog2rad::convert ──► Vec<radscene::Primitive> ◄┘
+//!                                                              │
+//!                 render::scene::build ──► Tracer::irradiance ──► lux at the centre
+//! ```
+//!
+//! The same scene through the programs (`mogpunch | mogtri | mogshare |
+//! mog2rad`, `genrad --emit --scene`, `radtrace --lux`) gives the same
+//! number to the last bit: the stages are the same functions, and every
+//! number written as text reads back to the same f64. `tests/pipeline.rs`
+//! checks it.
+//!
+//! ```
+//! let lux = exporter::centre_illuminance(&exporter::Settings::default())?;
+//! assert!(lux > 0.0 && lux < 10_000.0, "{lux}");
+//! # Ok::<(), exporter::Error>(())
+//! ```
+
+#![warn(missing_docs)]
+
+use glam::DVec3;
+use mog::{Located, Polygon, Record};
+use radscene::write::PrimitiveSink;
+use radscene::{Loc, Primitive};
+use std::fmt;
+
+/// What to compute.
+#[derive(Debug, Clone)]
+pub struct Settings {
+    /// The sky: genrad's request (Perth, 4 March, 11:00 by default).
+    pub sky: genrad::Request,
+    /// The renderer's options (rtrace's -ab, -ad, ...).
+    pub render: render::trace::Options,
+}
+
+impl Default for Settings {
+    fn default() -> Self {
+        Settings {
+            sky: genrad::Request::perth(3, 4, 11.0),
+            render: render::trace::Options {
+                ab: 2,
+                ad: 256,
+                ..render::trace::Options::default()
+            },
+        }
+    }
+}
+
+/// The sensor: the room's centre at desk height (0.85 m), facing up.
+pub const SENSOR: ([f64; 3], [f64; 3]) = ([2.0, 2.0, 0.85], [0.0, 0.0, 1.0]);
+
+/// What can fail, by stage.
+#[derive(Debug)]
+pub enum Error {
+    /// A MOG stage (punch, triangulate, share).
+    Mog(mog::error::Error),
+    /// The conversion to Radiance primitives.
+    Convert(mog2rad::Error),
+    /// The daylight model.
+    Sky(genrad::Error),
+    /// Building the renderer's scene.
+    Scene(String),
+    /// The renderer (a pattern that failed to evaluate).
+    Render(String),
+}
+
+impl fmt::Display for Error {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Error::Mog(e) => write!(f, "mog: {e}"),
+            Error::Convert(e) => write!(f, "mog2rad: {e}"),
+            Error::Sky(e) => write!(f, "genrad: {e}"),
+            Error::Scene(e) => write!(f, "scene: {e}"),
+            Error::Render(e) => write!(f, "render: {e}"),
+        }
+    }
+}
+
+impl std::error::Error for Error {}
+
+fn p(x: f64, y: f64, z: f64) -> DVec3 {
+    DVec3::new(x, y, z)
+}
+
+fn poly(pts: &[DVec3]) -> Record {
+    Record::Polygon(Polygon {
+        outer: pts.to_vec(),
+        holes: Vec::new(),
+    })
+}
+
+/// The model as a CAD program would hand it over: a 4 x 4 x 3 m room (its
+/// surfaces facing in), a 2 x 2 m window cut into the south wall as a hole,
+/// and the pane in it. Metres, +z up, +y north.
+pub fn room() -> Vec<Record> {
+    let window = [
+        p(1.0, 0.0, 0.8),
+        p(3.0, 0.0, 0.8),
+        p(3.0, 0.0, 2.8),
+        p(1.0, 0.0, 2.8),
+    ];
+    vec![
+        Record::Units(mog::Units::Metre),
+        Record::Material("floor".into()),
+        Record::Object("room/floor".into()),
+        poly(&[p(0., 0., 0.), p(4., 0., 0.), p(4., 4., 0.), p(0., 4., 0.)]),
+        Record::Material("ceiling".into()),
+        Record::Object("room/ceiling".into()),
+        poly(&[p(0., 0., 3.), p(0., 4., 3.), p(4., 4., 3.), p(4., 0., 3.)]),
+        Record::Material("wall".into()),
+        Record::Object("room/south".into()),
+        Record::Polygon(Polygon {
+            outer: vec![p(0., 0., 0.), p(0., 0., 3.), p(4., 0., 3.), p(4., 0., 0.)],
+            // Any winding: punch orders the loops.
+            holes: vec![window.to_vec()],
+        }),
+        Record::Object("room/north".into()),
+        poly(&[p(0., 4., 0.), p(4., 4., 0.), p(4., 4., 3.), p(0., 4., 3.)]),
+        Record::Object("room/west".into()),
+        poly(&[p(0., 0., 0.), p(0., 4., 0.), p(0., 4., 3.), p(0., 0., 3.)]),
+        Record::Object("room/east".into()),
+        poly(&[p(4., 0., 0.), p(4., 0., 3.), p(4., 4., 3.), p(4., 4., 0.)]),
+        Record::Material("glass".into()),
+        Record::Object("room/window".into()),
+        poly(&window),
+    ]
+}
+
+fn prim(modifier: &str, ptype: &str, ident: &str, sargs: &[&str], rargs: &[f64]) -> Primitive {
+    Primitive {
+        modifier: modifier.into(),
+        ptype: ptype.into(),
+        ident: ident.into(),
+        sargs: sargs.iter().map(|s| s.to_string()).collect(),
+        iargs: Vec::new(),
+        // Text has no -0: keep memory and text the same to the bit.
+        rargs: rargs.iter().map(|x| x + 0.0).collect(),
+        loc: Loc::generated(),
+    }
+}
+
+/// The materials of the room's codes (reflectances 0.2 / 0.6 / 0.8, glass
+/// of 88 % transmittance, as the thesis's test room).
+pub fn materials() -> Vec<Primitive> {
+    vec![
+        prim("void", "plastic", "floor", &[], &[0.2, 0.2, 0.2, 0.0, 0.0]),
+        prim("void", "plastic", "wall", &[], &[0.6, 0.6, 0.6, 0.0, 0.0]),
+        prim(
+            "void",
+            "plastic",
+            "ceiling",
+            &[],
+            &[0.8, 0.8, 0.8, 0.0, 0.0],
+        ),
+        prim("void", "glass", "glass", &[], &[0.96, 0.96, 0.96]),
+    ]
+}
+
+/// genrad's sky as primitives, with the glow sources of sky and ground (what
+/// `genrad --emit --scene` writes), made from genrad's library in memory.
+pub fn sky(req: &genrad::Request) -> Result<Vec<Primitive>, Error> {
+    let ev = genrad::evaluate(req).map_err(Error::Sky)?;
+    let s = genrad::sky_for(req, &ev).map_err(Error::Sky)?;
+    let mut v = Vec::new();
+    if let Some(r) = s.solar_radiance {
+        let d = s.sun_dir;
+        v.push(prim("void", "light", "solar", &[], &[r, r, r]));
+        v.push(prim(
+            "solar",
+            "source",
+            "sun",
+            &[],
+            &[d[0], d[1], d[2], s.sun_angle],
+        ));
+    }
+    v.push(match &s.function {
+        genrad::sky::SkyFunction::Cie {
+            sky: t,
+            zenith,
+            ground,
+            f2,
+            sun,
+        } => {
+            use genrad::sky::CieSky;
+            let n = f64::from(*t as i32);
+            let reals: Vec<f64> = if matches!(t, CieSky::Overcast | CieSky::Uniform) {
+                vec![n, *zenith, *ground]
+            } else {
+                vec![n, *zenith, *ground, *f2, sun[0], sun[1], sun[2]]
+            };
+            prim(
+                "void",
+                "brightfunc",
+                "skyfunc",
+                &["skybr", "skybright.cal"],
+                &reals,
+            )
+        }
+        genrad::sky::SkyFunction::Perez {
+            norm,
+            ground,
+            coeffs: c,
+            sun,
+        } => prim(
+            "void",
+            "brightfunc",
+            "skyfunc",
+            &["skybright", "perezlum.cal"],
+            &[
+                *norm, *ground, c[0], c[1], c[2], c[3], c[4], sun[0], sun[1], sun[2],
+            ],
+        ),
+    });
+    v.push(prim(
+        "skyfunc",
+        "glow",
+        "skyglow",
+        &[],
+        &[1.0, 1.0, 1.0, 0.0],
+    ));
+    v.push(prim(
+        "skyglow",
+        "source",
+        "sky",
+        &[],
+        &[0.0, 0.0, 1.0, 180.0],
+    ));
+    v.push(prim(
+        "skyfunc",
+        "glow",
+        "groundglow",
+        &[],
+        &[1.0, 1.0, 1.0, 0.0],
+    ));
+    v.push(prim(
+        "groundglow",
+        "source",
+        "ground",
+        &[],
+        &[0.0, 0.0, -1.0, 180.0],
+    ));
+    Ok(v)
+}
+
+/// The MOG stages in memory: punch (holes checked and ordered),
+/// triangulate, share (vertex tables). Warnings are refused: the model is
+/// clean.
+pub fn mog_stages(records: Vec<Record>) -> Result<Vec<Located>, Error> {
+    let mut refuse = |_: &mog::error::Warning| Err(());
+    let mut punched: Vec<Located> = Vec::new();
+    mog::filter::punch(
+        mog::stream::located("room", records),
+        &mut punched,
+        false,
+        &mut refuse,
+    )
+    .map_err(Error::Mog)?;
+    let mut triangles: Vec<Located> = Vec::new();
+    mog::filter::triangulate(
+        mog::stream::from_records(punched),
+        &mut triangles,
+        &mut refuse,
+    )
+    .map_err(Error::Mog)?;
+    let mut shared: Vec<Located> = Vec::new();
+    mog::share::share(
+        mog::stream::from_records(triangles),
+        &mut shared,
+        &mog::share::ShareOptions::default(),
+    )
+    .map_err(Error::Mog)?;
+    Ok(shared)
+}
+
+/// The whole scene in memory, in the order `radtrace materials.rad sky.rad
+/// room.rad` reads it.
+pub fn scene(settings: &Settings) -> Result<Vec<Primitive>, Error> {
+    let mut prims = materials();
+    prims.extend(sky(&settings.sky)?);
+    let records = mog_stages(room())?;
+    let mut refuse = |_: &mog2rad::Warning| Err(());
+    let mut sink: Vec<Primitive> = Vec::new();
+    mog2rad::convert(
+        mog::stream::from_records(records),
+        &mut sink,
+        &mog2rad::Options::default(),
+        None,
+        &mut refuse,
+    )
+    .map_err(Error::Convert)?;
+    sink.finish().map_err(|e| Error::Scene(e.to_string()))?;
+    prims.extend(sink);
+    Ok(prims)
+}
+
+/// Illuminance (lux, 179 lm/W) at [`SENSOR`], from the bundled renderer.
+pub fn centre_illuminance(settings: &Settings) -> Result<f64, Error> {
+    let prims = scene(settings)?;
+    let files = render::shading::PatternFiles::from_env();
+    let mut scene =
+        render::scene::build(&prims, &files).map_err(|e| Error::Scene(e.to_string()))?;
+    scene.set_relays(settings.render.dr);
+    let tracer = render::trace::Tracer::new(&scene, &settings.render);
+    let (o, d) = SENSOR;
+    // Ray 0, as the first line of radtrace's input: the same random stream.
+    let e = tracer.irradiance(DVec3::from_array(o), DVec3::from_array(d), 0);
+    if let Some(f) = tracer.take_failure() {
+        return Err(Error::Render(f));
+    }
+    Ok(render::run::lux(e))
+}
