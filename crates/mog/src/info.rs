@@ -31,8 +31,14 @@ pub struct Info {
     pub surfaces: u64,
     /// Extent of every placed surface, in metres (empty for no surfaces).
     pub bbox: Bbox,
-    /// Total area of the placed surfaces, m².
+    /// Total area of the placed surfaces, m², polygons and faces by their
+    /// Newell normals: a non-planar face counts the area of its projection
+    /// on its best-fit plane ([`measure::area`]).
     pub area: f64,
+    /// The same total with every non-planar polygon and face triangulated
+    /// first (the sum of its triangles' areas, [`measure::triangulated_area`]),
+    /// m²; equal to `area` when every face is planar, larger otherwise.
+    pub area_triangulated: f64,
 }
 
 const COUNT_KEYS: [&str; 12] = [
@@ -125,10 +131,14 @@ fn add(inf: &mut Info, item: &Item, metres: f64) -> Result<(), Error> {
     }
     let e = measure::extent(&s.geometry);
     let area = measure::area(&s.geometry) * metres * metres;
+    let area_tri = measure::triangulated_area(&s.geometry) * metres * metres;
     let (lo, hi) = (e.min * metres, e.max * metres);
     // (NaN extents come from infinite radii; compare with the empty box
     // rather than trust ordering tests on them.)
-    if !area.is_finite() || (e != Bbox::EMPTY && !(lo.is_finite() && hi.is_finite())) {
+    if !area.is_finite()
+        || !area_tri.is_finite()
+        || (e != Bbox::EMPTY && !(lo.is_finite() && hi.is_finite()))
+    {
         // Legal MOG (1e300 reads back exactly) but beyond what f64 can
         // measure: an error rather than an infinite or null answer.
         return Err(Error::Invalid {
@@ -144,13 +154,16 @@ fn add(inf: &mut Info, item: &Item, metres: f64) -> Result<(), Error> {
         inf.bbox.add_box(&Bbox { min: lo, max: hi });
     }
     inf.area += area;
+    inf.area_triangulated += area_tri;
     Ok(())
 }
 
 impl Info {
     /// One JSON object: `file`, `units`, `up`, `north`, `origin` (metres),
     /// `counts`, `materials`, `surfaces`, `bbox` (`{"min":[x,y,z],"max":[x,y,z]}`
-    /// in metres, or null without surfaces) and `area` (m²). Keys sorted.
+    /// in metres, or null without surfaces), `area` (m², Newell projected
+    /// area: `area_method` says so), `area_triangulated` (m², non-planar
+    /// faces as the sum of their triangles). Keys sorted.
     pub fn to_json(&self) -> serde_json::Value {
         use serde_json::{json, Map, Value};
         let counts: Map<String, Value> = self
@@ -178,6 +191,8 @@ impl Info {
                 json!({"min": self.bbox.min.to_array(), "max": self.bbox.max.to_array()})
             },
             "area": self.area,
+            "area_method": "newell",
+            "area_triangulated": self.area_triangulated,
         })
     }
 
@@ -216,7 +231,16 @@ impl Info {
             let d = b - a;
             let _ = writeln!(s, "size       {} {} {} m", f(d.x), f(d.y), f(d.z));
         }
-        let _ = writeln!(s, "area       {} m2", f(self.area));
+        let _ = writeln!(
+            s,
+            "area       {} m2 (Newell: a non-planar face projected on its plane)",
+            f(self.area)
+        );
+        let _ = writeln!(
+            s,
+            "area tri   {} m2 (non-planar faces triangulated)",
+            f(self.area_triangulated)
+        );
         s
     }
 }

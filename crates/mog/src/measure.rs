@@ -177,7 +177,48 @@ pub fn extent(g: &Geometry) -> Bbox {
     b
 }
 
-/// The surface area: polygons less their holes; spheres 4πr²; pipes their
+/// The area after triangulation: for a polygon or face, the sum of the 3D
+/// areas of the triangles [`crate::geom::triangulate()`] makes of it (what a
+/// renderer given triangles sees); every other surface as [`area`]. A
+/// planar face's triangles cover its Newell area exactly, so only faces off
+/// their plane are triangulated; a face that cannot be triangulated (zero
+/// area, crossing loops) counts its Newell area.
+pub fn triangulated_area(g: &Geometry) -> f64 {
+    let poly = match g {
+        Geometry::Polygon(p) => std::borrow::Cow::Borrowed(p),
+        Geometry::Face { vertices, face } => std::borrow::Cow::Owned(Polygon {
+            outer: face
+                .indices
+                .iter()
+                .filter_map(|&i| vertices.positions.get(i as usize).copied())
+                .collect(),
+            holes: Vec::new(),
+        }),
+        other => return area(other),
+    };
+    let all = || poly.outer.iter().chain(poly.holes.iter().flatten());
+    let planar = match crate::geom::best_fit_plane(&poly.outer) {
+        Some(pl) => {
+            let size = all().fold(0.0f64, |m, p| m.max(p.abs().max_element()));
+            all().all(|p| (pl.normal.dot(*p) - pl.offset).abs() <= 1e-12 * size)
+        }
+        None => true,
+    };
+    if poly.outer.len() == 3 && poly.holes.is_empty() || planar {
+        return area(g);
+    }
+    match crate::geom::triangulate(&poly) {
+        Ok(tris) => tris
+            .iter()
+            .map(|t| 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length())
+            .sum(),
+        Err(_) => area(g),
+    }
+}
+
+/// The surface area: polygons less their holes, by their Newell normals
+/// (a non-planar face counts the area of its projection on its best-fit
+/// plane; see [`triangulated_area`] for the other reading); spheres 4πr²; pipes their
 /// lateral area plus end discs when capped; torus sections by Pappus'
 /// theorem, 2πr · Rθ, plus two end discs when capped and open; discs and
 /// rings π(r² − r_inner²).
@@ -228,6 +269,40 @@ pub fn area(g: &Geometry) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_non_planar_face_has_two_areas() {
+        // A unit square with one corner lifted by 1: Newell projects it on
+        // its best-fit plane, triangulation adds up two tilted triangles.
+        let pts = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
+        let g = Geometry::Polygon(Polygon {
+            outer: pts,
+            holes: vec![],
+        });
+        let newell = area(&g);
+        let tri = triangulated_area(&g);
+        // Newell normal (-1, -1, 2): area |N| / 2 = sqrt(6) / 2 = sqrt(1.5).
+        assert!((newell - 1.5f64.sqrt()).abs() < 1e-15, "{newell}");
+        // Either diagonal gives two triangles of areas sqrt(2)/2 and 1/2 or
+        // sqrt(3)/2 twice; both exceed the projection.
+        assert!(tri > newell + 0.05, "{tri} {newell}");
+        let square = Geometry::Polygon(Polygon {
+            outer: vec![
+                DVec3::new(0.0, 0.0, 2.0),
+                DVec3::new(3.0, 0.0, 2.0),
+                DVec3::new(3.0, 2.0, 2.0),
+                DVec3::new(0.0, 2.0, 2.0),
+            ],
+            holes: vec![],
+        });
+        assert_eq!(triangulated_area(&square), area(&square));
+        assert_eq!(area(&square), 6.0);
+    }
 
     fn torus(sweep: f64, big_r: f64, r: f64) -> Torus {
         Torus {

@@ -14,7 +14,12 @@ mod common;
 /// reaches r beyond its centre, a pipe the rims of its end circles, a torus
 /// section its tube), in metres; the area is in square metres: polygons less
 /// their holes, spheres, pipe and cone walls (plus end discs when capped),
-/// torus sections, discs. origin and up are reported, not applied.
+/// torus sections, discs. A polygon or face off its plane has two areas:
+/// `area` is its Newell area (the length of its Newell normal, i.e. the area
+/// of its projection on its best-fit plane; `area_method` "newell" in
+/// --json), `area tri` (`area_triangulated`) the sum of the triangles mogtri
+/// would make of it; they are equal for planar faces. origin and up are
+/// reported, not applied.
 #[derive(Parser, Debug)]
 #[command(
     name = "moginfo",
