@@ -87,6 +87,7 @@ pub mod error;
 pub mod filter;
 pub mod geom;
 mod grammar;
+pub mod import;
 pub mod info;
 pub mod measure;
 pub mod read;
