@@ -7,7 +7,7 @@
 //!                                                                            │
 //!  materials() + sky(genrad) + mog2rad::convert ──► Vec<radscene::Primitive> ◄┘
 //!                                                              │
-//!                 render::scene::build ──► Tracer::irradiance ──► lux at the centre
+//!                   radtrace::Renderer::new ──► irradiance ──► lux at the centre
 //! ```
 //!
 //! The same scene through the programs (`mogpunch | mogtri | mogshare |
@@ -36,17 +36,17 @@ pub struct Settings {
     /// The sky: genrad's request (Perth, 4 March, 11:00 by default).
     pub sky: genrad::Request,
     /// The renderer's options (rtrace's -ab, -ad, ...).
-    pub render: render::trace::Options,
+    pub render: radtrace::Options,
 }
 
 impl Default for Settings {
     fn default() -> Self {
         Settings {
             sky: genrad::Request::perth(3, 4, 11.0),
-            render: render::trace::Options {
+            render: radtrace::Options {
                 ab: 2,
                 ad: 256,
-                ..render::trace::Options::default()
+                ..radtrace::Options::default()
             },
         }
     }
@@ -64,10 +64,10 @@ pub enum Error {
     Convert(mog2rad::Error),
     /// The daylight model.
     Sky(genrad::Error),
-    /// Building the renderer's scene.
-    Scene(String),
-    /// The renderer (a pattern that failed to evaluate).
-    Render(String),
+    /// Building the scene or rendering it.
+    Render(radtrace::Error),
+    /// Handing primitives to memory (cannot fail, kept for the sink's type).
+    Sink(std::io::Error),
 }
 
 impl fmt::Display for Error {
@@ -76,8 +76,8 @@ impl fmt::Display for Error {
             Error::Mog(e) => write!(f, "mog: {e}"),
             Error::Convert(e) => write!(f, "mog2rad: {e}"),
             Error::Sky(e) => write!(f, "genrad: {e}"),
-            Error::Scene(e) => write!(f, "scene: {e}"),
-            Error::Render(e) => write!(f, "render: {e}"),
+            Error::Render(e) => write!(f, "radtrace: {e}"),
+            Error::Sink(e) => write!(f, "scene: {e}"),
         }
     }
 }
@@ -294,7 +294,7 @@ pub fn scene(settings: &Settings) -> Result<Vec<Primitive>, Error> {
         &mut refuse,
     )
     .map_err(Error::Convert)?;
-    sink.finish().map_err(|e| Error::Scene(e.to_string()))?;
+    sink.finish().map_err(Error::Sink)?;
     prims.extend(sink);
     Ok(prims)
 }
@@ -302,16 +302,12 @@ pub fn scene(settings: &Settings) -> Result<Vec<Primitive>, Error> {
 /// Illuminance (lux, 179 lm/W) at [`SENSOR`], from the bundled renderer.
 pub fn centre_illuminance(settings: &Settings) -> Result<f64, Error> {
     let prims = scene(settings)?;
-    let files = render::shading::PatternFiles::from_env();
-    let mut scene =
-        render::scene::build(&prims, &files).map_err(|e| Error::Scene(e.to_string()))?;
-    scene.set_relays(settings.render.dr);
-    let tracer = render::trace::Tracer::new(&scene, &settings.render);
+    let r = radtrace::Renderer::new(&prims, settings.render.clone()).map_err(Error::Render)?;
     let (o, d) = SENSOR;
-    // Ray 0, as the first line of radtrace's input: the same random stream.
-    let e = tracer.irradiance(DVec3::from_array(o), DVec3::from_array(d), 0);
-    if let Some(f) = tracer.take_failure() {
-        return Err(Error::Render(f));
-    }
-    Ok(render::run::lux(e))
+    // Pixel 0, sample 0: the random stream of the first line of radtrace's
+    // input.
+    let e = r
+        .irradiance(DVec3::from_array(o), DVec3::from_array(d), 0, 0)
+        .map_err(Error::Render)?;
+    Ok(radtrace::run::lux(e))
 }

@@ -11,8 +11,9 @@ const PROGRAMS: [&str; 6] = [
     "mogpunch", "mogtri", "mogshare", "mog2rad", "genrad", "radtrace",
 ];
 
-/// The directory of this build's binaries; builds the programs there when
-/// they are missing (cargo gives a test only its own package's binaries).
+/// The directory of this build's binaries, with the programs built there
+/// (cargo gives a test only its own package's binaries; a no-op when they
+/// are fresh, and a stale one would compare against old code).
 fn bin_dir() -> PathBuf {
     let exe = std::env::current_exe().expect("test executable");
     let dir = exe
@@ -20,17 +21,20 @@ fn bin_dir() -> PathBuf {
         .and_then(Path::parent)
         .expect("target/<profile>/deps/..")
         .to_path_buf();
-    if PROGRAMS.iter().any(|p| !dir.join(p).exists()) {
+    {
         let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
         let mut c = Command::new(cargo);
         c.args([
-            "build", "--bins", "-p", "mog", "-p", "mog2rad", "-p", "genrad", "-p", "render",
+            "build", "--bins", "-p", "mog", "-p", "mog2rad", "-p", "genrad", "-p", "radtrace",
         ]);
         if dir.file_name().is_some_and(|n| n == "release") {
             c.arg("--release");
         }
         let st = c.status().expect("run cargo build");
         assert!(st.success(), "building the programs failed");
+    }
+    for p in PROGRAMS {
+        assert!(dir.join(p).exists(), "{p} not built in {}", dir.display());
     }
     dir
 }
@@ -111,12 +115,21 @@ fn memory_and_pipeline_agree_to_the_last_bit() {
     let out = run(
         Command::new(bin.join("radtrace"))
             .current_dir(d)
-            .args(["--lux", "-ab", &o.ab.to_string(), "-ad", &o.ad.to_string()])
+            .args([
+                "-h",
+                "--lux",
+                "-ab",
+                &o.ab.to_string(),
+                "-ad",
+                &o.ad.to_string(),
+            ])
             .args(["materials.rad", "sky.rad", "room.rad"]),
         ray.as_bytes(),
     );
     let out = String::from_utf8(out).unwrap();
-    let through_text: f64 = out.trim().parse().unwrap_or_else(|_| panic!("'{out}'"));
+    // The value is the last line, whatever header radtrace writes.
+    let last = out.lines().last().unwrap_or("");
+    let through_text: f64 = last.trim().parse().unwrap_or_else(|_| panic!("'{out}'"));
     assert_eq!(
         through_text.to_bits(),
         in_memory.to_bits(),
