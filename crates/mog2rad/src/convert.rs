@@ -271,31 +271,45 @@ impl Out<'_> {
     }
 }
 
+/// The primitive reused for every surface, and what its modifier and type
+/// were made from: most primitives have the modifier and type of the one
+/// before, so those are copied only when they change.
+struct Scratch {
+    prim: Primitive,
+    modifier: Option<Arc<str>>,
+    kind: Option<Kind>,
+}
+
 /// Fills the reused primitive and hands it to the sink.
 fn emit(
-    prim: &mut Primitive,
+    sc: &mut Scratch,
     out: &mut Out<'_>,
     loc: &Loc,
-    modifier: &str,
+    modifier: &Arc<str>,
     kind: Kind,
     id: &str,
     reals: impl IntoIterator<Item = f64>,
 ) -> io::Result<()> {
-    // Most primitives have the modifier and type of the one before.
-    if prim.modifier != modifier {
+    let prim = &mut sc.prim;
+    if !sc
+        .modifier
+        .as_ref()
+        .is_some_and(|m| Arc::ptr_eq(m, modifier))
+    {
         prim.modifier.clear();
         prim.modifier.push_str(modifier);
+        sc.modifier = Some(modifier.clone());
     }
-    let ptype = match kind {
-        Kind::Polygon => "polygon",
-        Kind::Sphere => "sphere",
-        Kind::Cylinder => "cylinder",
-        Kind::Cone => "cone",
-        Kind::Ring => "ring",
-    };
-    if prim.ptype != ptype {
+    if sc.kind != Some(kind) {
         prim.ptype.clear();
-        prim.ptype.push_str(ptype);
+        prim.ptype.push_str(match kind {
+            Kind::Polygon => "polygon",
+            Kind::Sphere => "sphere",
+            Kind::Cylinder => "cylinder",
+            Kind::Cone => "cone",
+            Kind::Ring => "ring",
+        });
+        sc.kind = Some(kind);
     }
     prim.ident.clear();
     prim.ident.push_str(id);
@@ -329,7 +343,9 @@ fn push_number(s: &mut String, mut n: usize) {
             break;
         }
     }
-    s.push_str(std::str::from_utf8(&tmp[i..]).expect("ascii digits"));
+    for &d in &tmp[i..] {
+        s.push(char::from(d));
+    }
 }
 
 fn xyz(p: DVec3) -> [f64; 3] {
@@ -460,7 +476,7 @@ struct State<'a> {
     /// Reused buffers.
     pts: Vec<DVec3>,
     idbuf: String,
-    prim: Primitive,
+    scratch: Scratch,
 }
 
 /// Makes a MOG object name safe as part of a Radiance identifier: ASCII
@@ -579,14 +595,18 @@ impl<'a> Converter<'a> {
             last_used: None,
             pts: Vec::new(),
             idbuf: String::new(),
-            prim: Primitive {
-                modifier: String::new(),
-                ptype: String::new(),
-                ident: String::new(),
-                sargs: Vec::new(),
-                iargs: Vec::new(),
-                rargs: Vec::new(),
-                loc: radscene::Loc::generated(),
+            scratch: Scratch {
+                prim: Primitive {
+                    modifier: String::new(),
+                    ptype: String::new(),
+                    ident: String::new(),
+                    sargs: Vec::new(),
+                    iargs: Vec::new(),
+                    rargs: Vec::new(),
+                    loc: radscene::Loc::generated(),
+                },
+                modifier: None,
+                kind: None,
             },
         };
         let mut top = st.material_scope(
@@ -906,7 +926,7 @@ impl<'a> State<'a> {
         out: &mut Out<'_>,
     ) -> Result<(), Error> {
         let k = self.f_scale;
-        let md: &str = &scope.modifier;
+        let md: &Arc<str> = &scope.modifier;
         match rec {
             Record::Polygon(p) => {
                 let mut outer = std::mem::take(&mut self.pts);
@@ -946,7 +966,7 @@ impl<'a> State<'a> {
                     self.note_use(scope);
                     self.new_id(&scope.safe);
                     emit(
-                        &mut self.prim,
+                        &mut self.scratch,
                         out,
                         loc,
                         md,
@@ -975,7 +995,7 @@ impl<'a> State<'a> {
                 self.note_use(scope);
                 self.new_id(&scope.safe);
                 emit(
-                    &mut self.prim,
+                    &mut self.scratch,
                     out,
                     loc,
                     md,
@@ -1002,7 +1022,7 @@ impl<'a> State<'a> {
                 self.note_use(scope);
                 self.new_id(&scope.safe);
                 emit(
-                    &mut self.prim,
+                    &mut self.scratch,
                     out,
                     loc,
                     md,
@@ -1051,7 +1071,7 @@ impl<'a> State<'a> {
                     // Radiance itself reads radii this close as a cylinder.
                     let r = if r0 == r1 { r0 } else { 0.5 * (r0 + r1) };
                     emit(
-                        &mut self.prim,
+                        &mut self.scratch,
                         out,
                         loc,
                         md,
@@ -1061,7 +1081,7 @@ impl<'a> State<'a> {
                     )?;
                 } else {
                     emit(
-                        &mut self.prim,
+                        &mut self.scratch,
                         out,
                         loc,
                         md,
@@ -1090,7 +1110,7 @@ impl<'a> State<'a> {
                 self.note_use(scope);
                 self.new_id(&scope.safe);
                 emit(
-                    &mut self.prim,
+                    &mut self.scratch,
                     out,
                     loc,
                     md,
@@ -1116,7 +1136,7 @@ impl<'a> State<'a> {
         &mut self,
         out: &mut Out<'_>,
         loc: &Loc,
-        md: &str,
+        md: &Arc<str>,
         suffix: &str,
         c: DVec3,
         n: DVec3,
@@ -1125,7 +1145,7 @@ impl<'a> State<'a> {
     ) -> io::Result<()> {
         let id = self.id_with(suffix);
         emit(
-            &mut self.prim,
+            &mut self.scratch,
             out,
             loc,
             md,
@@ -1140,13 +1160,13 @@ impl<'a> State<'a> {
         &mut self,
         out: &mut Out<'_>,
         loc: &Loc,
-        md: &str,
+        md: &Arc<str>,
         id: Option<&str>,
         pts: &[DVec3],
     ) -> io::Result<()> {
         let id = id.unwrap_or(&self.idbuf);
         emit(
-            &mut self.prim,
+            &mut self.scratch,
             out,
             loc,
             md,
@@ -1280,7 +1300,7 @@ impl<'a> State<'a> {
         self.map(f.centre_line(f.sweep) + f.pipe * f.w);
         self.note_use(scope);
         self.new_id(&scope.safe);
-        let md: &str = &scope.modifier;
+        let md: &Arc<str> = &scope.modifier;
         let n = torus::worm_segments(self.opts.torus, f.bend, f.sweep);
         if scope.opaque {
             if scope.code.is_none() {
@@ -1295,7 +1315,7 @@ impl<'a> State<'a> {
                     torus::WormPart::Sphere { i, centre } => {
                         let id = self.id_with(&format!("s{i}"));
                         emit(
-                            &mut self.prim,
+                            &mut self.scratch,
                             out,
                             loc,
                             md,
@@ -1307,7 +1327,7 @@ impl<'a> State<'a> {
                     torus::WormPart::Cylinder { i, p0, p1 } => {
                         let id = self.id_with(&format!("c{i}"));
                         emit(
-                            &mut self.prim,
+                            &mut self.scratch,
                             out,
                             loc,
                             md,
