@@ -132,34 +132,17 @@ impl Primitive {
     }
 }
 
-/// Writes the primitive back in Radiance's layout; reading the text again
-/// gives the same primitive (reals are printed shortest-round-trip).
+/// Writes the primitive in [`write::Writer`]'s layout (the one Radiance
+/// text writer), without the blank line before it and the newline after;
+/// reading the text again gives the same primitive (reals are printed
+/// shortest-round-trip).
 impl fmt::Display for Primitive {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "{} {} {}",
-            quote(&self.modifier),
-            self.ptype,
-            quote(&self.ident)
-        )?;
-        if self.is_alias() {
-            let target = self.sargs.first().map(String::as_str).unwrap_or("");
-            return write!(f, " {}", quote(target));
-        }
-        write!(f, "\n{}", self.sargs.len())?;
-        for s in &self.sargs {
-            write!(f, " {}", quote(s))?;
-        }
-        write!(f, "\n{}", self.iargs.len())?;
-        for i in &self.iargs {
-            write!(f, " {i}")?;
-        }
-        write!(f, "\n{}", self.rargs.len())?;
-        for r in &self.rargs {
-            write!(f, " {}", format_real(*r))?;
-        }
-        Ok(())
+        let mut w = write::Writer::new(Vec::new());
+        write::PrimitiveSink::primitive(&mut w, self).map_err(|_| fmt::Error)?;
+        let bytes = w.into_inner().map_err(|_| fmt::Error)?;
+        let text = String::from_utf8_lossy(&bytes);
+        f.write_str(text.trim_start_matches('\n').trim_end_matches('\n'))
     }
 }
 
@@ -171,23 +154,6 @@ pub fn format_real(x: f64) -> String {
         format!("{x:e}")
     } else {
         format!("{x}")
-    }
-}
-
-fn quote(s: &str) -> String {
-    if s.is_empty() {
-        "\"\"".to_string()
-    } else if s
-        .chars()
-        .any(|c| c.is_whitespace() || c == '"' || c == '\'')
-    {
-        if s.contains('"') {
-            format!("'{s}'")
-        } else {
-            format!("\"{s}\"")
-        }
-    } else {
-        s.to_string()
     }
 }
 

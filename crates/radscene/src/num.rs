@@ -6,10 +6,14 @@
 //! `printf`), so this goes through `zmij` (Schubfach, no allocation) rather
 //! than `core::fmt`. [`crate::write::Writer`] prints every real with it.
 
-/// Appends the text of `x` to `out`. `x` must be finite: the converter checks
-/// every value it computes before printing it.
+/// Appends the text of `x` to `out`. Radiance reads no text for a NaN or an
+/// infinity; they are written as Rust spells them (`NaN`, `inf`), which a
+/// reader then refuses at their line, rather than stopping the writer.
 pub fn push_f64(out: &mut Vec<u8>, x: f64) {
-    debug_assert!(x.is_finite(), "non-finite value reached the writer");
+    if !x.is_finite() {
+        out.extend_from_slice(format!("{x}").as_bytes());
+        return;
+    }
     if x == 0.0 {
         out.push(b'0');
         return;
