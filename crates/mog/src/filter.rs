@@ -49,14 +49,6 @@ fn zero_area(loc: &Loc, what: &str, ctx: &Context, warn: WarnSink) -> Result<(),
     warn(&w).map_err(|()| Error::Refused(w))
 }
 
-/// A located record for the sink.
-fn at(loc: &Loc, record: Record) -> Located {
-    Located {
-        loc: loc.clone(),
-        record,
-    }
-}
-
 /// `mogpunch`: checks each polygon's loops, assigns holes, winds outer loops
 /// anticlockwise and holes clockwise ([`geom::punch()`]); an island inside a
 /// hole becomes a polygon of its own. With `keyhole_faces`, each polygon with
@@ -104,7 +96,7 @@ where
             } else {
                 q
             };
-            out.put(at(&rec.loc, Record::Polygon(q)))?;
+            out.put_at(&rec.loc, Record::Polygon(q))?;
             n.faces_out += 1;
         }
     }
@@ -148,7 +140,7 @@ where
                                 outer: vec![all[a], all[b], all[c]],
                                 holes: Vec::new(),
                             };
-                            out.put(at(&rec.loc, Record::Polygon(t)))?;
+                            out.put_at(&rec.loc, Record::Polygon(t))?;
                             n.faces_out += 1;
                         }
                     }
@@ -177,7 +169,7 @@ where
                             let t = Face {
                                 indices: vec![f.indices[a], f.indices[b], f.indices[c]],
                             };
-                            out.put(at(&rec.loc, Record::Face(t)))?;
+                            out.put_at(&rec.loc, Record::Face(t))?;
                             n.faces_out += 1;
                         }
                     }

@@ -130,8 +130,9 @@ fn add(inf: &mut Info, item: &Item, metres: f64) -> Result<(), Error> {
         }
     }
     let e = measure::extent(&s.geometry);
-    let area = measure::area(&s.geometry) * metres * metres;
-    let area_tri = measure::triangulated_area(&s.geometry) * metres * metres;
+    let newell = measure::area(&s.geometry);
+    let area = newell * metres * metres;
+    let area_tri = measure::triangulated_area_given(&s.geometry, newell) * metres * metres;
     let (lo, hi) = (e.min * metres, e.max * metres);
     // (NaN extents come from infinite radii; compare with the empty box
     // rather than trust ordering tests on them.)

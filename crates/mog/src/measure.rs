@@ -184,7 +184,16 @@ pub fn extent(g: &Geometry) -> Bbox {
 /// their plane are triangulated; a face that cannot be triangulated (zero
 /// area, crossing loops) counts its Newell area.
 pub fn triangulated_area(g: &Geometry) -> f64 {
+    triangulated_area_given(g, area(g))
+}
+
+/// [`triangulated_area`] when the Newell area `newell` (= [`area`]) is known
+/// already: the common cases (triangles, planar faces, curved surfaces)
+/// cost a check, not a second measurement.
+pub fn triangulated_area_given(g: &Geometry, newell: f64) -> f64 {
     let poly = match g {
+        Geometry::Polygon(p) if p.outer.len() == 3 && p.holes.is_empty() => return newell,
+        Geometry::Face { face, .. } if face.indices.len() == 3 => return newell,
         Geometry::Polygon(p) => std::borrow::Cow::Borrowed(p),
         Geometry::Face { vertices, face } => std::borrow::Cow::Owned(Polygon {
             outer: face
@@ -194,9 +203,16 @@ pub fn triangulated_area(g: &Geometry) -> f64 {
                 .collect(),
             holes: Vec::new(),
         }),
-        other => return area(other),
+        _ => return newell,
     };
     let all = || poly.outer.iter().chain(poly.holes.iter().flatten());
+    // Most CAD faces lie in a coordinate plane: one exact comparison each.
+    let Some(&p0) = poly.outer.first() else {
+        return newell;
+    };
+    if (0..3).any(|k| all().all(|p| p[k] == p0[k])) {
+        return newell;
+    }
     let planar = match crate::geom::best_fit_plane(&poly.outer) {
         Some(pl) => {
             let size = all().fold(0.0f64, |m, p| m.max(p.abs().max_element()));
@@ -204,15 +220,15 @@ pub fn triangulated_area(g: &Geometry) -> f64 {
         }
         None => true,
     };
-    if poly.outer.len() == 3 && poly.holes.is_empty() || planar {
-        return area(g);
+    if planar {
+        return newell;
     }
     match crate::geom::triangulate(&poly) {
         Ok(tris) => tris
             .iter()
             .map(|t| 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length())
             .sum(),
-        Err(_) => area(g),
+        Err(_) => newell,
     }
 }
 

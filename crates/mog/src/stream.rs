@@ -44,6 +44,16 @@ pub trait RecordSink {
     /// Takes the next record (with the location of the input it came from).
     fn put(&mut self, rec: Located) -> io::Result<()>;
 
+    /// Takes a record made from the one at `loc` (a triangle of a polygon):
+    /// the same as [`RecordSink::put`], but a sink that keeps no locations
+    /// (the text writer) does not copy it.
+    fn put_at(&mut self, loc: &Loc, record: Record) -> io::Result<()> {
+        self.put(Located {
+            loc: loc.clone(),
+            record,
+        })
+    }
+
     /// Ends the stream: checks it is complete and flushes. A stage calls
     /// it once, after the last record.
     fn finish(&mut self) -> io::Result<()> {
@@ -55,6 +65,10 @@ pub trait RecordSink {
 impl<W: Write> RecordSink for Writer<W> {
     fn put(&mut self, rec: Located) -> io::Result<()> {
         self.write(&rec.record)
+    }
+
+    fn put_at(&mut self, _loc: &Loc, record: Record) -> io::Result<()> {
+        self.write(&record)
     }
 
     fn finish(&mut self) -> io::Result<()> {
@@ -81,6 +95,10 @@ impl RecordSink for Vec<Record> {
 impl<S: RecordSink + ?Sized> RecordSink for &mut S {
     fn put(&mut self, rec: Located) -> io::Result<()> {
         (**self).put(rec)
+    }
+
+    fn put_at(&mut self, loc: &Loc, record: Record) -> io::Result<()> {
+        (**self).put_at(loc, record)
     }
 
     fn finish(&mut self) -> io::Result<()> {

@@ -13,8 +13,7 @@ use std::path::Path;
 use std::time::Duration;
 
 fn stages(bytes: &[u8]) -> Result<(), mog::error::Error> {
-    let recs: Vec<Located> =
-        mog::read::Reader::new(bytes, "fuzz.mog").collect::<Result<_, _>>()?;
+    let recs: Vec<Located> = mog::read::Reader::new(bytes, "fuzz.mog").collect::<Result<_, _>>()?;
     mog::info::info(from_records(recs.clone()))?;
     mog::check::check(from_records(recs.clone()), |_| Ok(()))?;
     let mut ok = |_: &mog::error::Warning| Ok(());
