@@ -53,7 +53,7 @@ fn fuzz_mog() {
         testkit::mutate::Format::Text,
         1500,
         Duration::from_secs(2),
-        |b| stages(b),
+        stages,
     );
     // Mutants are mostly almost valid: both outcomes must be common, or the
     // mutator is not reaching the stages behind the reader.
