@@ -63,7 +63,7 @@ fn largest_torus_deviation(parts: &std::path::Path) -> f64 {
             for line in std::fs::read_to_string(e.path())
                 .unwrap()
                 .lines()
-                .take_while(|l| l.starts_with('#'))
+                .filter(|l| l.starts_with('#'))
             {
                 if let Some(rest) = line.split("largest deviation ").nth(1) {
                     let v: f64 = rest

@@ -15,7 +15,9 @@ use std::f64::consts::PI;
 /// An axis-aligned box; empty until a point is added.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Bbox {
+    /// Lower corner.
     pub min: DVec3,
+    /// Upper corner.
     pub max: DVec3,
 }
 
@@ -26,20 +28,24 @@ impl Default for Bbox {
 }
 
 impl Bbox {
+    /// The box of nothing: adding any point makes it that point.
     pub const EMPTY: Bbox = Bbox {
         min: DVec3::splat(f64::INFINITY),
         max: DVec3::splat(f64::NEG_INFINITY),
     };
 
+    /// True when nothing was added.
     pub fn is_empty(&self) -> bool {
         self.min.x > self.max.x
     }
 
+    /// Grows the box to hold a point.
     pub fn add_point(&mut self, p: DVec3) {
         self.min = self.min.min(p);
         self.max = self.max.max(p);
     }
 
+    /// Grows the box to hold another.
     pub fn add_box(&mut self, b: &Bbox) {
         if !b.is_empty() {
             self.min = self.min.min(b.min);
@@ -171,7 +177,64 @@ pub fn extent(g: &Geometry) -> Bbox {
     b
 }
 
-/// The surface area: polygons less their holes; spheres 4πr²; pipes their
+/// The area after triangulation: for a polygon or face, the sum of the 3D
+/// areas of the triangles [`crate::geom::triangulate()`] makes of it (what a
+/// renderer given triangles sees); every other surface as [`area`]. A
+/// planar face's triangles cover its Newell area exactly, so only faces off
+/// their plane are triangulated; a face that cannot be triangulated (zero
+/// area, crossing loops) counts its Newell area.
+pub fn triangulated_area(g: &Geometry) -> f64 {
+    triangulated_area_given(g, area(g))
+}
+
+/// [`triangulated_area`] when the Newell area `newell` (= [`area`]) is known
+/// already: the common cases (triangles, planar faces, curved surfaces)
+/// cost a check, not a second measurement.
+pub fn triangulated_area_given(g: &Geometry, newell: f64) -> f64 {
+    let poly = match g {
+        Geometry::Polygon(p) if p.outer.len() == 3 && p.holes.is_empty() => return newell,
+        Geometry::Face { face, .. } if face.indices.len() == 3 => return newell,
+        Geometry::Polygon(p) => std::borrow::Cow::Borrowed(p),
+        Geometry::Face { vertices, face } => std::borrow::Cow::Owned(Polygon {
+            outer: face
+                .indices
+                .iter()
+                .filter_map(|&i| vertices.positions.get(i as usize).copied())
+                .collect(),
+            holes: Vec::new(),
+        }),
+        _ => return newell,
+    };
+    let all = || poly.outer.iter().chain(poly.holes.iter().flatten());
+    // Most CAD faces lie in a coordinate plane: one exact comparison each.
+    let Some(&p0) = poly.outer.first() else {
+        return newell;
+    };
+    if (0..3).any(|k| all().all(|p| p[k] == p0[k])) {
+        return newell;
+    }
+    let planar = match crate::geom::best_fit_plane(&poly.outer) {
+        Some(pl) => {
+            let size = all().fold(0.0f64, |m, p| m.max(p.abs().max_element()));
+            all().all(|p| (pl.normal.dot(*p) - pl.offset).abs() <= 1e-12 * size)
+        }
+        None => true,
+    };
+    if planar {
+        return newell;
+    }
+    match crate::geom::triangulate(&poly) {
+        Ok(tris) => tris
+            .iter()
+            .map(|t| 0.5 * (t[1] - t[0]).cross(t[2] - t[0]).length())
+            .sum(),
+        Err(_) => newell,
+    }
+}
+
+/// The surface area: polygons less their holes, by their Newell normals
+/// (a non-planar face counts the area of its projection on its best-fit
+/// plane; see [`triangulated_area`] for the other reading); spheres 4πr²; pipes their
 /// lateral area plus end discs when capped; torus sections by Pappus'
 /// theorem, 2πr · Rθ, plus two end discs when capped and open; discs and
 /// rings π(r² − r_inner²).
@@ -222,6 +285,40 @@ pub fn area(g: &Geometry) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_non_planar_face_has_two_areas() {
+        // A unit square with one corner lifted by 1: Newell projects it on
+        // its best-fit plane, triangulation adds up two tilted triangles.
+        let pts = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(1.0, 0.0, 0.0),
+            DVec3::new(1.0, 1.0, 1.0),
+            DVec3::new(0.0, 1.0, 0.0),
+        ];
+        let g = Geometry::Polygon(Polygon {
+            outer: pts,
+            holes: vec![],
+        });
+        let newell = area(&g);
+        let tri = triangulated_area(&g);
+        // Newell normal (-1, -1, 2): area |N| / 2 = sqrt(6) / 2 = sqrt(1.5).
+        assert!((newell - 1.5f64.sqrt()).abs() < 1e-15, "{newell}");
+        // Either diagonal gives two triangles of areas sqrt(2)/2 and 1/2 or
+        // sqrt(3)/2 twice; both exceed the projection.
+        assert!(tri > newell + 0.05, "{tri} {newell}");
+        let square = Geometry::Polygon(Polygon {
+            outer: vec![
+                DVec3::new(0.0, 0.0, 2.0),
+                DVec3::new(3.0, 0.0, 2.0),
+                DVec3::new(3.0, 2.0, 2.0),
+                DVec3::new(0.0, 2.0, 2.0),
+            ],
+            holes: vec![],
+        });
+        assert_eq!(triangulated_area(&square), area(&square));
+        assert_eq!(area(&square), 6.0);
+    }
 
     fn torus(sweep: f64, big_r: f64, r: f64) -> Torus {
         Torus {

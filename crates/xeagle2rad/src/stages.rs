@@ -122,70 +122,65 @@ pub fn import(
     Ok((mog, warnings))
 }
 
-/// The thesis's filter chain and mog2rad over a MOG stream.
+/// The thesis's filter chain and mog2rad over a MOG stream, in memory:
+/// typed records from stage to stage (mogpunch | mogtri | mogshare), then
+/// Radiance primitives written as text once, for the scene file.
 pub fn geometry(mog_bytes: Vec<u8>, name: &str) -> Result<Geometry, StageError> {
-    let mut warnings = Vec::new();
-    let info = mog::info::info(mog::read::Reader::new(&mog_bytes[..], name))
-        .map_err(|e| err("geometry", e))?;
+    let g = |e: &dyn fmt::Display| err("geometry", e);
+    let mut records: Vec<mog::Located> = Vec::new();
+    for r in mog::read::Reader::new(&mog_bytes[..], name) {
+        records.push(r.map_err(|e| g(&e))?);
+    }
+    let info = mog::info::info(mog::stream::from_records(records.clone())).map_err(|e| g(&e))?;
     let codes: BTreeSet<String> = info.materials.keys().cloned().collect();
     let bbox = (info.bbox.min.to_array(), info.bbox.max.to_array());
-
-    let mut punched =
-        mog::write::Writer::new(Vec::new(), "# mogpunch").map_err(|e| err("geometry", e))?;
+    let mut warnings = Vec::new();
+    let mut punched: Vec<mog::Located> = Vec::new();
     {
-        let mut sink = |_kind: &str, m: &str| -> Result<(), String> {
-            warnings.push(format!("mogpunch: {m}"));
+        let mut w = |x: &mog::error::Warning| -> Result<(), ()> {
+            warnings.push(format!("mogpunch: {x}"));
             Ok(())
         };
-        mog::geom::filter::punch_stream(
-            mog::read::Reader::new(&mog_bytes[..], name),
+        mog::filter::punch(
+            mog::stream::from_records(records),
             &mut punched,
             false,
-            &mut sink,
+            &mut w,
         )
-        .map_err(|e| err("geometry", e))?;
+        .map_err(|e| g(&e))?;
     }
-    let punched = punched.into_inner();
-    let mut tri =
-        mog::write::Writer::new(Vec::new(), "# mogtri").map_err(|e| err("geometry", e))?;
+    let mut triangles: Vec<mog::Located> = Vec::new();
     {
-        let mut sink = |_kind: &str, m: &str| -> Result<(), String> {
-            warnings.push(format!("mogtri: {m}"));
+        let mut w = |x: &mog::error::Warning| -> Result<(), ()> {
+            warnings.push(format!("mogtri: {x}"));
             Ok(())
         };
-        mog::geom::filter::triangulate_stream(
-            mog::read::Reader::new(&punched[..], name),
-            &mut tri,
-            &mut sink,
-        )
-        .map_err(|e| err("geometry", e))?;
+        mog::filter::triangulate(mog::stream::from_records(punched), &mut triangles, &mut w)
+            .map_err(|e| g(&e))?;
     }
-    let tri = tri.into_inner();
-    let mut shared =
-        mog::write::Writer::new(Vec::new(), "# mogshare").map_err(|e| err("geometry", e))?;
+    let mut shared: Vec<mog::Located> = Vec::new();
     mog::share::share(
-        mog::read::Reader::new(&tri[..], name),
+        mog::stream::from_records(triangles),
         &mut shared,
         &mog::share::ShareOptions::default(),
     )
-    .map_err(|e| err("geometry", e))?;
-    let shared = shared.into_inner();
-    let mut rad = Vec::new();
+    .map_err(|e| g(&e))?;
+    let mut out = radscene::write::Writer::new(Vec::new());
     {
-        let mut sink = |_kind: &str, m: &str| -> Result<(), String> {
-            warnings.push(format!("mog2rad: {m}"));
+        let mut w = |x: &mog2rad::Warning| -> Result<(), ()> {
+            warnings.push(format!("mog2rad: {x}"));
             Ok(())
         };
         mog2rad::convert(
-            &shared[..],
-            name,
-            &mut rad,
+            mog::stream::from_records(shared),
+            &mut out,
             &mog2rad::Options::default(),
-            "# mog2rad",
-            &mut sink,
+            Some("# mog2rad"),
+            &mut w,
         )
-        .map_err(|e| err("geometry", e))?;
+        .map_err(|e| g(&e))?;
     }
+    let rad = out.into_inner().map_err(|e| g(&e))?;
     Ok(Geometry {
         mog: mog_bytes,
         rad,
