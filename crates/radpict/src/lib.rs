@@ -111,6 +111,12 @@ fn bigdiff(a: DVec3, b: DVec3, md: f64) -> bool {
     (0..3).any(|i| a[i] - b[i] > md * b[i] || b[i] - a[i] > md * a[i])
 }
 
+/// Pixels per renderer batch when the irradiance cache is on: small, so
+/// records are shared almost as soon as they are made (whole rows cost 15
+/// times the CPU in the test room), and fixed, so the picture does not
+/// depend on the thread count; it also caps the cache's parallelism at 4.
+const CACHE_BATCH: usize = 4;
+
 /// Renders a `width` x `height` picture through `cam` on all threads of
 /// the current rayon pool. The result does not depend on the thread
 /// count: every pixel's jitter and random stream come from its position.
@@ -147,7 +153,19 @@ pub fn render(
     let trace = |pts: &[(usize, usize)]| -> Result<Vec<Option<DVec3>>, RenderError> {
         let qs: Vec<Option<Query>> = pts.iter().map(|&(x, y)| query(x, y)).collect();
         let batch: Vec<Query> = qs.iter().flatten().copied().collect();
-        let mut res = renderer.trace_batch(&batch).into_iter();
+        // With the cache, small batches: records made for one are seen by
+        // the next, as rpict's pixels see each other's (a batch of a whole
+        // row would compute every hemisphere of the row in full).
+        let size = if renderer.cache().is_some() {
+            CACHE_BATCH
+        } else {
+            batch.len().max(1)
+        };
+        let mut res = batch
+            .chunks(size)
+            .flat_map(|c| renderer.trace_batch(c))
+            .collect::<Vec<_>>()
+            .into_iter();
         let mut out = Vec::with_capacity(pts.len());
         for (q, &(x, y)) in qs.iter().zip(pts) {
             out.push(match q {
