@@ -5,7 +5,7 @@
 
 const TOKEN = document.querySelector('meta[name="xeagle2rad-token"]').content;
 const $ = (id) => document.getElementById(id);
-const STAGES = ["geometry", "materials", "sky", "rif", "report"];
+const STAGES = ["geometry", "materials", "sky", "rif", "picture", "report"];
 let current = null; // the last form loaded or checked
 
 async function api(path, body) {

@@ -558,6 +558,103 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
             ambfile: None,
             resolution: (o.xres, o.yres),
         });
+        // 5. the pictures, one per view, with rad's settings.
+        let mut pictures = Vec::new();
+        {
+            let mut pin = inputs.clone();
+            pin.push(group_input(
+                "options [image] [detail] [view] [misc]",
+                format!(
+                    "{} | {} | {} {} {} | {:?}",
+                    settings_rad.render_string(),
+                    settings_rad.picture_string(),
+                    o.xres,
+                    o.yres,
+                    num(o.exposure),
+                    crate::views(&o, zone_box)
+                        .iter()
+                        .map(|v| v.radiance_options())
+                        .collect::<Vec<_>>()
+                ),
+            ));
+            pin.push(group_input("radiance options", o.radiance_options.clone()));
+            pin.push(group_input("renderer", format!("{:?}", settings.renderer)));
+            pin.push(version.clone());
+            let views = crate::views(&o, zone_box);
+            let names: Vec<String> = views
+                .iter()
+                .flat_map(|v| {
+                    [
+                        f(&format!("_{}.hdr", v.name)),
+                        f(&format!("_{}.png", v.name)),
+                    ]
+                })
+                .collect();
+            let outs: Vec<&str> = names.iter().map(String::as_str).collect();
+            for v in &views {
+                pictures.push(f(&format!("_{}.png", v.name)));
+            }
+            let reason = build.reason("picture", &pin, &outs);
+            if reason == Reason::UpToDate {
+                ev.stage("picture", "up to date");
+                build.skipped("picture");
+            } else {
+                let mut outputs: Outputs = Vec::new();
+                let paths: Vec<PathBuf> = scene_files.iter().map(|s| dir.join(s)).collect();
+                let popts = stages::bundled_options(&settings_rad.render, &o.radiance_options)?;
+                let ps = settings_rad
+                    .get("-ps")
+                    .and_then(|x| x.parse().ok())
+                    .unwrap_or(4);
+                let pt = settings_rad
+                    .get("-pt")
+                    .and_then(|x| x.parse().ok())
+                    .unwrap_or(0.05);
+                for v in &views {
+                    if ev.cancelled() {
+                        return Err(RunError::Cancelled);
+                    }
+                    ev.stage(
+                        "picture",
+                        &format!(
+                            "view {}: {} x {} pixels ({}x oversampled), {}",
+                            v.name,
+                            o.xres,
+                            o.yres,
+                            settings_rad.mult,
+                            match settings.renderer {
+                                RendererKind::Bundled => "the bundled renderer",
+                                RendererKind::Radiance => "real rpict through rad",
+                            }
+                        ),
+                    );
+                    let (hdr, png) = match settings.renderer {
+                        RendererKind::Bundled => stages::picture(
+                            dir,
+                            &paths,
+                            &popts,
+                            &v.radiance_options(),
+                            (o.xres, o.yres),
+                            settings_rad.mult,
+                            (ps, pt),
+                            o.exposure,
+                            &format!("{VERSION} render {}", dir.display()),
+                        )?,
+                        RendererKind::Radiance => {
+                            stages::picture_radiance(dir, &f(".rif"), &name, &v.name, o.exposure)?
+                        }
+                    };
+                    outputs.push((f(&format!("_{}.hdr", v.name)), hdr));
+                    outputs.push((f(&format!("_{}.png", v.name)), png));
+                }
+                build
+                    .commit("picture", &pin, &outputs, reason)
+                    .map_err(io_err(dir))?;
+            }
+        }
+        if ev.cancelled() {
+            return Err(RunError::Cancelled);
+        }
         inputs.push(group_input(
             "options [detail] [image] [report] [misc]",
             format!(
@@ -744,7 +841,7 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
                 illuminance: st,
                 daylight_factor: df,
                 daylight: dnum,
-                pictures: Vec::new(),
+                pictures: pictures.clone(),
                 plan: None,
                 isolux: None,
                 renderer: match settings.renderer {

@@ -324,7 +324,7 @@ struct PageEvents {
     stage: usize,
 }
 
-const STAGES: [&str; 5] = ["geometry", "materials", "sky", "rif", "report"];
+const STAGES: [&str; 6] = ["geometry", "materials", "sky", "rif", "picture", "report"];
 
 impl PageEvents {
     fn send(&self, v: Value) {

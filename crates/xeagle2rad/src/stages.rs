@@ -593,3 +593,110 @@ pub fn library_materials(codes: &[String]) -> Result<(String, Vec<(String, Vec<u
     }
     Ok((r.to_text(), files))
 }
+
+/// A picture of one view from the bundled renderer, as rad would make it:
+/// rendered at `mult` times the resolution with rad's `-ps -pt`, reduced
+/// by `mult` (a box filter where pfilt uses `-r .6`), and multiplied by
+/// the exposure (pfilt's `-1 -e`). Returns the Radiance HDR and a PNG
+/// tone-mapped by pfilt's automatic exposure.
+#[allow(clippy::too_many_arguments)]
+pub fn picture(
+    dir: &Path,
+    files: &[std::path::PathBuf],
+    options: &radtrace::trace::Options,
+    view_options: &str,
+    (xres, yres): (u32, u32),
+    mult: u32,
+    (ps, pt): (u32, f64),
+    exposure: f64,
+    command: &str,
+) -> Result<(Vec<u8>, Vec<u8>), StageError> {
+    let e = |m: &dyn fmt::Display| err("render", m);
+    let view = radpict::view::View::parse(view_options).map_err(|x| e(&x))?;
+    let cam = view.setup().map_err(|x| e(&x))?;
+    let mult = mult.max(1);
+    let (w, h, _) = cam.resolution(xres * mult, yres * mult, 1.0);
+    let prims = radscene::parse_files(files).map_err(|x| e(&x))?;
+    let mut path = vec![dir.to_path_buf()];
+    if let Ok(rp) = std::env::var("RAYPATH") {
+        path.extend(
+            rp.split(':')
+                .filter(|d| !d.is_empty())
+                .map(std::path::PathBuf::from),
+        );
+    }
+    path.push(library_root());
+    let pfiles = radtrace::pattern::Files::with_path(path);
+    let r = radtrace::Renderer::with_files(&prims, options.clone(), &pfiles).map_err(|x| e(&x))?;
+    let sampling = radpict::Sampling {
+        ps,
+        pt,
+        ..radpict::Sampling::default()
+    };
+    let (big, _) =
+        radpict::render(&r, &cam, w as usize, h as usize, &sampling).map_err(|x| e(&x))?;
+    let m = mult as usize;
+    let (ow, oh) = (big.width / m, big.height / m);
+    let mut img = radimage::Image::new(ow, oh);
+    let k = (exposure / (m * m) as f64) as f32;
+    for y in 0..oh {
+        for x in 0..ow {
+            let mut acc = [0.0f32; 3];
+            for dy in 0..m {
+                for dx in 0..m {
+                    let p = big.get(x * m + dx, y * m + dy);
+                    for c in 0..3 {
+                        acc[c] += p[c];
+                    }
+                }
+            }
+            img.pixels[y * ow + x] = [acc[0] * k, acc[1] * k, acc[2] * k];
+        }
+    }
+    let header = radimage::Header {
+        commands: vec![command.to_string()],
+        software: Some(concat!("xeagle2rad ", env!("CARGO_PKG_VERSION")).to_string()),
+        view: Some(view.options()),
+        exposure: Some(exposure),
+        ..radimage::Header::default()
+    };
+    let mut hdr = Vec::new();
+    radimage::hdr::write(&mut hdr, &img, &header, radimage::hdr::Encoding::Rle)
+        .map_err(|x| e(&x))?;
+    let png = radimage::tone::encode_png(&img, exposure, radimage::tone::Operator::Exposure(None))
+        .map_err(|x| e(&x))?;
+    Ok((hdr, png))
+}
+
+/// A picture from real Radiance: `rad` on the project's `.rif` (oconv,
+/// rpict, pfilt from PATH), then our PNG of its HDR.
+pub fn picture_radiance(
+    dir: &Path,
+    rif: &str,
+    name: &str,
+    view: &str,
+    exposure: f64,
+) -> Result<(Vec<u8>, Vec<u8>), StageError> {
+    let e = |m: &dyn fmt::Display| err("render", m);
+    let out = std::process::Command::new("rad")
+        .args(["-w", "-v", view, rif])
+        .current_dir(dir)
+        .output()
+        .map_err(|x| e(&format!("cannot run rad (is Radiance on PATH?): {x}")))?;
+    if !out.status.success() {
+        return Err(e(&format!(
+            "rad failed: {}",
+            String::from_utf8_lossy(&out.stderr).trim()
+        )));
+    }
+    let path = dir.join(format!("{name}_{view}.hdr"));
+    let hdr = std::fs::read(&path).map_err(|x| e(&format!("{}: {x}", path.display())))?;
+    let (img, h) = radimage::hdr::read(&hdr[..], &path.display().to_string()).map_err(|x| e(&x))?;
+    let png = radimage::tone::encode_png(
+        &img,
+        h.exposure.unwrap_or(exposure),
+        radimage::tone::Operator::Exposure(None),
+    )
+    .map_err(|x| e(&x))?;
+    Ok((hdr, png))
+}

@@ -71,12 +71,20 @@ fn second_run_does_nothing_and_a_touched_material_reruns_only_its_dependents() {
             "materials: ran: first run",
             "sky: ran: first run",
             "rif: ran: first run",
+            "picture: ran: first run",
             "report: ran: first run"
         ]
     );
     // Each stage said one line as it started.
     let err = text(&first.stderr);
-    for s in ["geometry:", "materials:", "sky:", "rif:", "report:"] {
+    for s in [
+        "geometry:",
+        "materials:",
+        "sky:",
+        "rif:",
+        "picture:",
+        "report:",
+    ] {
         assert!(err.contains(&format!("xeagle2rad: {s}")), "{err}");
     }
     let report = fs::read_to_string(dir.path().join("testroom_report.md")).unwrap();
@@ -120,6 +128,7 @@ fn second_run_does_nothing_and_a_touched_material_reruns_only_its_dependents() {
             "materials: ran: changed: materials materials.rad",
             "sky: skipped: up to date",
             "rif: skipped: up to date",
+            "picture: ran: changed: scene testroom_materials.rad",
             "report: ran: changed: scene testroom_materials.rad"
         ]
     );
