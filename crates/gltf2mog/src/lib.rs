@@ -2,9 +2,9 @@
 //! MOG.
 //!
 //! The file is read in three steps, each of which can only fail with a
-//! located error, never a panic. [`data::glb`] splits a GLB container (and
+//! located error, never a panic. `data::glb` splits a GLB container (and
 //! says "bad magic" when a `.glb` is none); serde_json parses the JSON (a
-//! syntax error at `file:line:col`); [`doc::check`] checks every index,
+//! syntax error at `file:line:col`); `doc::check` checks every index,
 //! componentType, stride and byte range the conversion will trust and names
 //! a failure by its JSON path (`meshes[0].primitives[0].attributes.POSITION`).
 //! Only then are the buffers the scene reads loaded (an unused buffer with a

@@ -94,7 +94,7 @@ const PRIMARIES: [[f64; 2]; 4] = [
     [1.0 / 3.0, 1.0 / 3.0],
 ];
 
-/// CIE XYZ to Radiance RGB, built from [`PRIMARIES`] as Radiance's
+/// CIE XYZ to Radiance RGB, built from `PRIMARIES` as Radiance's
 /// `compxyz2rgbmat` builds it.
 pub fn xyz_to_rgb(xyz: [f64; 3]) -> [f64; 3] {
     let m = rgb_to_xyz_matrix();

@@ -4,7 +4,7 @@
 //!
 //! Reading is two steps: serde reads the TOML shape (unknown keys are
 //! errors, so a misspelt quantity never silently falls back to a default),
-//! then [`Index::from_raw`] checks every quantity against its physical
+//! then `Index::from_raw` checks every quantity against its physical
 //! bounds and turns it into a [`Kind`] that can only hold valid values.
 
 use crate::convert;

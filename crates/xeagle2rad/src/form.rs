@@ -56,22 +56,7 @@ fn literal(v: &Value) -> Result<Option<String>, ShapeError> {
             (None, Some(f)) => num(f),
             _ => return Err(ShapeError(format!("number {n} out of range"))),
         },
-        Value::String(s) => {
-            let mut out = String::from("\"");
-            for c in s.chars() {
-                match c {
-                    '"' => out.push_str("\\\""),
-                    '\\' => out.push_str("\\\\"),
-                    '\n' => out.push_str("\\n"),
-                    c if (c as u32) < 0x20 || c == '\u{7f}' => {
-                        out.push_str(&format!("\\u{:04X}", c as u32))
-                    }
-                    c => out.push(c),
-                }
-            }
-            out.push('"');
-            out
-        }
+        Value::String(s) => options::toml_string(s),
         Value::Array(items) => {
             let mut parts = Vec::new();
             for i in items {

@@ -1127,7 +1127,8 @@ fn vec_text(v: [f64; 3]) -> String {
     format!("[{}, {}, {}]", num(v[0]), num(v[1]), num(v[2]))
 }
 
-fn toml_string(s: &str) -> String {
+/// A TOML basic string with its escapes.
+pub(crate) fn toml_string(s: &str) -> String {
     let mut out = String::from("\"");
     for c in s.chars() {
         match c {

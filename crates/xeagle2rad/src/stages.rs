@@ -265,17 +265,7 @@ pub fn illuminance(
     sensors: &[Sensor],
 ) -> Result<Vec<f64>, StageError> {
     let prims = radscene::parse_files(files).map_err(|e| err("report", e))?;
-    let mut path = vec![dir.to_path_buf()];
-    if let Ok(rp) = std::env::var("RAYPATH") {
-        path.extend(
-            rp.split(':')
-                .filter(|d| !d.is_empty())
-                .map(std::path::PathBuf::from),
-        );
-    }
-    let lib = library_root();
-    path.push(lib);
-    let pfiles = radtrace::pattern::Files::with_path(path);
+    let pfiles = pattern_files(dir);
     let r = radtrace::Renderer::with_files(&prims, options.clone(), &pfiles)
         .map_err(|e| err("report", e))?;
     // One batch: with the irradiance cache, the same records for any
@@ -561,11 +551,14 @@ pub fn library_root() -> std::path::PathBuf {
         .unwrap_or_else(radlib::bundled_root)
 }
 
+/// Files a step copies into the project: (relative name, bytes).
+pub type ProjectFiles = Vec<(String, Vec<u8>)>;
+
 /// The library's definitions of `codes` (dependency order) and copies of
 /// the pictures and data files they name, by their library-relative names
 /// (so RAYPATH's `.` finds them in the project). An unknown code is one
 /// error naming it and the closest known codes.
-pub fn library_materials(codes: &[String]) -> Result<(String, Vec<(String, Vec<u8>)>), StageError> {
+pub fn library_materials(codes: &[String]) -> Result<(String, ProjectFiles), StageError> {
     if codes.is_empty() {
         return Ok((String::new(), Vec::new()));
     }
@@ -617,16 +610,7 @@ pub fn picture(
     let mult = mult.max(1);
     let (w, h, _) = cam.resolution(xres * mult, yres * mult, 1.0);
     let prims = radscene::parse_files(files).map_err(|x| e(&x))?;
-    let mut path = vec![dir.to_path_buf()];
-    if let Ok(rp) = std::env::var("RAYPATH") {
-        path.extend(
-            rp.split(':')
-                .filter(|d| !d.is_empty())
-                .map(std::path::PathBuf::from),
-        );
-    }
-    path.push(library_root());
-    let pfiles = radtrace::pattern::Files::with_path(path);
+    let pfiles = pattern_files(dir);
     let r = radtrace::Renderer::with_files(&prims, options.clone(), &pfiles).map_err(|x| e(&x))?;
     let sampling = radpict::Sampling {
         ps,
@@ -699,4 +683,19 @@ pub fn picture_radiance(
     )
     .map_err(|x| e(&x))?;
     Ok((hdr, png))
+}
+
+/// Where the renderer finds a project's pattern files: the project first
+/// (Radiance's `.` where rad runs), then RAYPATH, then the library.
+fn pattern_files(dir: &Path) -> radtrace::pattern::Files {
+    let mut path = vec![dir.to_path_buf()];
+    if let Ok(rp) = std::env::var("RAYPATH") {
+        path.extend(
+            rp.split(':')
+                .filter(|d| !d.is_empty())
+                .map(std::path::PathBuf::from),
+        );
+    }
+    path.push(library_root());
+    radtrace::pattern::Files::with_path(path)
 }
