@@ -88,7 +88,7 @@ for s in $SCENES; do
     fi
 done
 if [ "${LADDER:-0}" = 1 ]; then
-    python3 "$root/scripts/bench/ladderplot.py" "$OUT/ladder.tsv" "$OUT/ladder.svg"
+    cargo run --quiet --release -p chart --example ladder -- "$OUT/ladder.tsv" "$OUT/ladder.svg"
     echo "plot: $OUT/ladder.svg"
 fi
 echo
