@@ -283,7 +283,9 @@ async function results() {
   $("report-link").appendChild(a);
   const pics = $("pictures");
   pics.innerHTML = "";
-  for (const f of r.data.files) {
+  const hdrOf = {};
+  for (const p of r.data.pictures || []) hdrOf[p.png] = p.hdr;
+  r.data.files.forEach((f, i) => {
     const fig = document.createElement("figure");
     const img = document.createElement("img");
     img.src = `/files/${encodeURIComponent(f)}?t=${Date.now()}`;
@@ -292,8 +294,23 @@ async function results() {
     const cap = document.createElement("figcaption");
     cap.textContent = f;
     fig.appendChild(cap);
+    if (hdrOf[f]) {
+      // The exposure slider: the server tone-maps the HDR again.
+      const row = document.createElement("div");
+      row.className = "row";
+      const id = `exposure-${i}`;
+      row.innerHTML = `<label for="${id}">Exposure of ${f} (stops from automatic)</label>
+        <input type="range" id="${id}" min="-4" max="4" step="0.5" value="0">
+        <output for="${id}" id="${id}-out">0</output>`;
+      const slider = row.querySelector("input");
+      slider.addEventListener("change", () => {
+        row.querySelector("output").textContent = slider.value;
+        img.src = `/api/picture?file=${encodeURIComponent(hdrOf[f])}&stops=${slider.value}`;
+      });
+      fig.appendChild(row);
+    }
     pics.appendChild(fig);
-  }
+  });
 }
 
 // ---- wiring ----------------------------------------------------------------

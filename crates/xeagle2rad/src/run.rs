@@ -453,6 +453,7 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
     if converting {
         let inputs = vec![
             group_input("options [daylight]", daylight_text(&o, when)),
+            group_input("options [background]", format!("{:?}", o.background)),
             version.clone(),
         ];
         let reason = build.reason("sky", &inputs, &[&sky_file]);
@@ -460,6 +461,7 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
             ev.stage("sky", "up to date");
             build.skipped("sky");
         } else {
+            let mut sky_files = Vec::new();
             let text = if o.use_daylight {
                 ev.stage(
                     "sky",
@@ -473,19 +475,23 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
                         if o.sun { ", sun" } else { "" }
                     ),
                 );
-                let (t, _) = stages::sky(&req)?;
-                format!("# {VERSION}: genrad sky\n{t}")
+                let (t, _, files) = stages::sky_with_background(&req, &o.background)?;
+                sky_files = files;
+                format!(
+                    "# {VERSION}: genrad sky, {} background\n{t}",
+                    match &o.background {
+                        crate::options::Background::Matt(_) => "matt".to_string(),
+                        crate::options::Background::SkyMap(n) => format!("sky map {n}"),
+                    }
+                )
             } else {
                 ev.stage("sky", "no daylight");
                 format!("# {VERSION}: no daylight (daylight.use_daylight = false)\n")
             };
+            let mut outputs: Outputs = vec![(sky_file.clone(), text.into_bytes())];
+            outputs.append(&mut sky_files);
             build
-                .commit(
-                    "sky",
-                    &inputs,
-                    &vec![(sky_file.clone(), text.into_bytes())],
-                    reason,
-                )
+                .commit("sky", &inputs, &outputs, reason)
                 .map_err(io_err(dir))?;
         }
     }

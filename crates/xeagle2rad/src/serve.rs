@@ -16,7 +16,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
 
 use axum::body::Bytes;
-use axum::extract::{Path as UrlPath, Request, State};
+use axum::extract::{Path as UrlPath, RawQuery, Request, State};
 use axum::http::{header, HeaderMap, HeaderValue, StatusCode};
 use axum::middleware::{self, Next};
 use axum::response::sse::{Event, KeepAlive, Sse};
@@ -116,6 +116,7 @@ pub async fn bind(
         .route("/api/report", get(report))
         .route("/api/bbox", post(bbox))
         .route("/api/sky", post(sky_preview))
+        .route("/api/picture", get(picture_png))
         .route("/files/{*path}", get(file))
         .layer(middleware::from_fn_with_state(shared.clone(), host_guard))
         .with_state(shared);
@@ -453,11 +454,25 @@ async fn report(State(s): State<Arc<Shared>>) -> Response {
         .filter_map(|l| l.split_whitespace().nth(3)?.parse().ok())
         .collect();
     let st = crate::report::stats(&lux);
-    let files: Vec<String> = ["_v1.png", "_plan.png", "_isolux.svg"]
-        .iter()
-        .map(|x| format!("{name}{x}"))
-        .filter(|f| s.dir.join(f).exists())
-        .collect();
+    let zone = o.bbox.unwrap_or(([0.0; 3], [1.0; 3]));
+    let mut files: Vec<String> = Vec::new();
+    let mut hdrs: Vec<Value> = Vec::new();
+    for v in crate::views(&o, zone) {
+        let png = format!("{name}_{}.png", v.name);
+        let hdr = format!("{name}_{}.hdr", v.name);
+        if s.dir.join(&png).exists() {
+            if s.dir.join(&hdr).exists() {
+                hdrs.push(json!({"png": png, "hdr": hdr}));
+            }
+            files.push(png);
+        }
+    }
+    files.extend(
+        ["_plan.png", "_isolux.svg"]
+            .iter()
+            .map(|x| format!("{name}{x}"))
+            .filter(|f| s.dir.join(f).exists()),
+    );
     axum::Json(json!({
         "report": format!("{name}_report.md"),
         "markdown": md,
@@ -467,6 +482,7 @@ async fn report(State(s): State<Arc<Shared>>) -> Response {
             "uniformity": format!("{:.2}", st.uniformity())
         })),
         "files": files,
+        "pictures": hdrs,
     }))
     .into_response()
 }
@@ -593,4 +609,88 @@ async fn file(State(s): State<Arc<Shared>>, UrlPath(rel): UrlPath<String>) -> Re
             .into_response(),
         Err(e) => problem(StatusCode::NOT_FOUND, e.to_string()),
     }
+}
+
+/// A picture re-tone-mapped on the server: `?file=NAME_VIEW.hdr&stops=S`
+/// gives the PNG at pfilt's automatic exposure times 2^S (the page's
+/// exposure slider); the HDR must lie inside the project.
+async fn picture_png(State(s): State<Arc<Shared>>, RawQuery(q): RawQuery) -> Response {
+    let q = q.unwrap_or_default();
+    let mut file = None;
+    let mut stops = 0.0;
+    for pair in q.split('&') {
+        let (k, v) = pair.split_once('=').unwrap_or((pair, ""));
+        match k {
+            "file" => file = Some(percent_decode(v)),
+            "stops" => match v.parse::<f64>() {
+                Ok(x) if x.is_finite() && x.abs() <= 20.0 => stops = x,
+                _ => {
+                    return problem(
+                        StatusCode::BAD_REQUEST,
+                        "stops: expected a number from -20 to 20",
+                    )
+                }
+            },
+            _ => {}
+        }
+    }
+    let Some(file) = file.filter(|f| f.ends_with(".hdr")) else {
+        return problem(
+            StatusCode::BAD_REQUEST,
+            "file: expected a picture NAME.hdr of the project",
+        );
+    };
+    let Some(path) = confined(&s.dir, &file) else {
+        return problem(StatusCode::NOT_FOUND, "no such file in the project");
+    };
+    let r = tokio::task::spawn_blocking(move || -> Result<Vec<u8>, String> {
+        let bytes = std::fs::read(&path).map_err(|e| e.to_string())?;
+        let (img, h) = radimage::hdr::read(&bytes[..], &file).map_err(|e| e.to_string())?;
+        let k = radimage::tone::auto_exposure(&img) * 2f64.powf(stops);
+        radimage::tone::encode_png(
+            &img,
+            h.exposure.unwrap_or(1.0),
+            radimage::tone::Operator::Exposure(Some(k)),
+        )
+        .map_err(|e| e.to_string())
+    })
+    .await;
+    match r {
+        Ok(Ok(png)) => (
+            [
+                (header::CONTENT_TYPE, "image/png"),
+                (header::CACHE_CONTROL, "no-store"),
+            ],
+            png,
+        )
+            .into_response(),
+        Ok(Err(e)) => problem(StatusCode::UNPROCESSABLE_ENTITY, e),
+        Err(e) => problem(StatusCode::INTERNAL_SERVER_ERROR, e.to_string()),
+    }
+}
+
+/// `%XX` escapes of a query value (and `+` for a blank).
+fn percent_decode(s: &str) -> String {
+    let b = s.as_bytes();
+    let mut out = Vec::with_capacity(b.len());
+    let mut i = 0;
+    while i < b.len() {
+        match b[i] {
+            b'%' if i + 2 < b.len() => {
+                match u8::from_str_radix(std::str::from_utf8(&b[i + 1..i + 3]).unwrap_or("zz"), 16)
+                {
+                    Ok(v) => {
+                        out.push(v);
+                        i += 3;
+                        continue;
+                    }
+                    Err(_) => out.push(b'%'),
+                }
+            }
+            b'+' => out.push(b' '),
+            c => out.push(c),
+        }
+        i += 1;
+    }
+    String::from_utf8_lossy(&out).into_owned()
 }

@@ -699,3 +699,31 @@ fn pattern_files(dir: &Path) -> radtrace::pattern::Files {
     path.push(library_root());
     radtrace::pattern::Files::with_path(path)
 }
+
+/// genrad's sky for the request, seen through the background panel: the
+/// sky function's brightness (genrad `--emit` without `--scene`) on glows
+/// coloured by the matt colour's chromaticity or a library sky map
+/// (thesis 5.3.3, `skymap.cal`), with the pictures a sky map needs.
+pub fn sky_with_background(
+    req: &genrad::Request,
+    background: &crate::options::Background,
+) -> Result<(String, genrad::Evaluation, ProjectFiles), StageError> {
+    let ev = genrad::evaluate(req).map_err(|e| err("sky", e))?;
+    let (text, _closure) = genrad::emit(req, &ev, false).map_err(|e| err("sky", e))?;
+    let lib = radlib::Library::open(library_root()).map_err(|e| err("sky", e))?;
+    let r = match background {
+        crate::options::Background::Matt(rgb) => lib.matt_background(*rgb),
+        crate::options::Background::SkyMap(name) => lib.background(name),
+    }
+    .map_err(|e| err("sky", format!("background: {e}")))?;
+    let mut files = Vec::new();
+    for f in &r.files {
+        if f.ends_with(".cal") {
+            continue;
+        }
+        let p = lib.path(f);
+        let bytes = std::fs::read(&p).map_err(|e| err("sky", format!("{}: {e}", p.display())))?;
+        files.push((f.clone(), bytes));
+    }
+    Ok((format!("{text}{}", r.to_text()), ev, files))
+}

@@ -702,6 +702,16 @@ fn thesis_case_from_defaults_to_the_reports_numbers() {
             "the results show no {want}: {pictures}; the report says:\n{md}"
         );
     }
+    // The exposure slider re-tone-maps the picture on the server.
+    b.js(
+        "const s = document.querySelector('#pictures input[type=range]'); s.value = '2'; s.dispatchEvent(new Event('change')); return true;",
+        json!([]),
+    );
+    b.wait(
+        "the picture two stops brighter",
+        Duration::from_secs(20),
+        "const i = [...document.querySelectorAll('#pictures img')].find(i => i.src.includes('/api/picture?file=testroom_v1.hdr&stops=2')); return !!i && i.complete && i.naturalWidth > 0;",
+    );
 }
 
 /// The Misc panel's one-click bounding box takes the model the Files panel

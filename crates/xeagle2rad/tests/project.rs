@@ -336,3 +336,102 @@ fn an_obj_model_told_by_content_with_its_names_mapped_to_codes() {
         text(&out.stderr)
     );
 }
+
+fn mean_picture_luminance(path: &Path) -> f64 {
+    let bytes = fs::read(path).unwrap();
+    let (img, h) = radimage::hdr::read(&bytes[..], &path.display().to_string()).unwrap();
+    let e = h.exposure.unwrap_or(1.0);
+    img.pixels
+        .iter()
+        .map(|p| radimage::luminance(*p))
+        .sum::<f64>()
+        / img.pixels.len() as f64
+        / e
+}
+
+#[test]
+fn the_picture_from_real_rad_agrees_with_the_bundled_one() {
+    let Some(rad) = testkit::radiance() else {
+        eprintln!("SKIPPED: real Radiance not found (run scripts/test)");
+        return;
+    };
+    let dir = testroom_project();
+    let opts = dir.path().join("xeagle2rad.toml");
+    let t = fs::read_to_string(&opts)
+        .unwrap()
+        .replace("xres = 192", "xres = 64")
+        .replace("yres = 144", "yres = 48")
+        + "\n[[view]]\nname = \"v1\"\nlens = \"pers\"\neye = [0.4, 3.6, 1.5]\nfocus = [2, 0, 1.2]\nxvista = 75\nyvista = 53\n";
+    fs::write(&opts, t).unwrap();
+    let a = run(&["both"], dir.path());
+    assert!(a.status.success(), "{}", text(&a.stderr));
+    let bundled = mean_picture_luminance(&dir.path().join("testroom_v1.hdr"));
+    let path = format!(
+        "{}:{}",
+        rad.bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let b = Command::new(bin())
+        .args(["render", "--renderer", "radiance"])
+        .arg(dir.path())
+        .env("PATH", path)
+        .env("RAYPATH", format!(".:{}", rad.lib.display()))
+        .output()
+        .unwrap();
+    assert!(b.status.success(), "{}", text(&b.stderr));
+    let real = mean_picture_luminance(&dir.path().join("testroom_v1.hdr"));
+    let rel = (bundled - real).abs() / real;
+    eprintln!(
+        "mean picture luminance: bundled {bundled:.4}, rad {real:.4} ({:.2} %)",
+        100.0 * rel
+    );
+    assert!(rel < 0.03, "bundled {bundled}, rad {real}");
+}
+
+#[test]
+fn the_background_panel_colours_the_sky_and_a_sky_map_comes_with_its_picture() {
+    let dir = testroom_project();
+    let opts = dir.path().join("xeagle2rad.toml");
+    let base = fs::read_to_string(&opts).unwrap();
+    // The thesis's sky blue (table 6-1): the sky's colour, genrad's brightness.
+    let t = base.replace("rgb = [0.5, 0.5, 0.5]", "rgb = [0.5, 0.5, 0.9]");
+    fs::write(&opts, t).unwrap();
+    let out = run(&["convert"], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let sky = fs::read_to_string(dir.path().join("testroom_sky.rad")).unwrap();
+    assert!(sky.contains("skyfunc colorfunc matt_sky"), "{sky}");
+    assert!(sky.contains("skyglow source sky"), "{sky}");
+    // A sky map: its picture is copied into the project.
+    let t = base
+        .replace("kind = \"matt\"", "kind = \"skymap\"\nskymap = \"midday\"")
+        .replace("rgb = [0.5, 0.5, 0.5]", "");
+    fs::write(&opts, t).unwrap();
+    let out = run(&["convert", "--explain"], dir.path());
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    assert!(
+        explain(&out).contains(&"sky: ran: changed: options [background]".to_string()),
+        "{:?}",
+        explain(&out)
+    );
+    let sky = fs::read_to_string(dir.path().join("testroom_sky.rad")).unwrap();
+    assert!(
+        sky.contains("colorpict midday_sky") && sky.contains("skymap.cal"),
+        "{sky}"
+    );
+    assert!(dir.path().join("materials/skies/midday.hdr").is_file());
+    // An unknown map is one error naming the closest.
+    let t = base
+        .replace(
+            "kind = \"matt\"",
+            "kind = \"skymap\"\nskymap = \"midnight\"",
+        )
+        .replace("rgb = [0.5, 0.5, 0.5]", "");
+    fs::write(&opts, t).unwrap();
+    let out = run(&["convert"], dir.path());
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        text(&out.stderr).contains("sky: background:"),
+        "{}",
+        text(&out.stderr)
+    );
+}

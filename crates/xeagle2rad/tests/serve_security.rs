@@ -578,3 +578,47 @@ fn requests_for_a_foreign_host_are_refused() {
         );
     }
 }
+
+#[test]
+fn the_exposure_slider_tone_maps_only_the_projects_pictures() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = project(tmp.path());
+    // A 2 x 1 picture written by our own writer, and one outside.
+    let img = radimage::Image {
+        width: 2,
+        height: 1,
+        pixels: vec![[0.5, 0.5, 0.5], [2.0, 2.0, 2.0]],
+    };
+    let mut hdr = Vec::new();
+    radimage::hdr::write(
+        &mut hdr,
+        &img,
+        &radimage::Header::default(),
+        radimage::hdr::Encoding::Flat,
+    )
+    .unwrap();
+    fs::write(dir.join("room_v1.hdr"), &hdr).unwrap();
+    fs::write(tmp.path().join("outside.hdr"), &hdr).unwrap();
+    let s = Served::start(&dir, &[]);
+    let png = |q: &str| http(s.addr, "GET", &format!("/api/picture?{q}"), &[], b"");
+    let a = png("file=room_v1.hdr&stops=0");
+    assert_eq!(a.status, 200);
+    assert!(a.body.starts_with(b"\x89PNG"), "not a PNG");
+    let b = png("file=room_v1.hdr&stops=2");
+    assert_eq!(b.status, 200);
+    assert_ne!(a.body, b.body, "two stops brighter is another picture");
+    for bad in [
+        "file=..%2Foutside.hdr",
+        "file=%2Ftmp%2Foutside.hdr",
+        "file=xeagle2rad.toml",
+        "file=room_v1.hdr&stops=nan",
+        "stops=1",
+    ] {
+        let r = png(bad);
+        assert!(r.status == 404 || r.status == 400, "{bad}: {}", r.status);
+        assert!(
+            !r.body.starts_with(b"\x89PNG"),
+            "{bad}: a picture was served"
+        );
+    }
+}
