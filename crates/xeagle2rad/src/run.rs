@@ -333,7 +333,7 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
                 map_text.as_ref().map(|(t, n)| (t.as_str(), n.as_str())),
             )?;
             warnings.extend(w);
-            let g = stages::geometry(mog, &model_rel)?;
+            let g = stages::geometry(mog, &model_rel, &o.conversion_options)?;
             warnings.extend(g.warnings.iter().cloned());
             let outputs: Outputs = vec![
                 (f(".mog"), g.mog.clone()),

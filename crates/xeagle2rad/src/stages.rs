@@ -125,7 +125,8 @@ pub fn import(
 /// The thesis's filter chain and mog2rad over a MOG stream, in memory:
 /// typed records from stage to stage (mogpunch | mogtri | mogshare), then
 /// Radiance primitives written as text once, for the scene file.
-pub fn geometry(mog_bytes: Vec<u8>, name: &str) -> Result<Geometry, StageError> {
+pub fn geometry(mog_bytes: Vec<u8>, name: &str, conversion: &str) -> Result<Geometry, StageError> {
+    let m2r = conversion_options(conversion)?;
     let g = |e: &dyn fmt::Display| err("geometry", e);
     let mut records: Vec<mog::Located> = Vec::new();
     for r in mog::read::Reader::new(&mog_bytes[..], name) {
@@ -174,8 +175,12 @@ pub fn geometry(mog_bytes: Vec<u8>, name: &str) -> Result<Geometry, StageError> 
         mog2rad::convert(
             mog::stream::from_records(shared),
             &mut out,
-            &mog2rad::Options::default(),
-            Some("# mog2rad"),
+            &m2r,
+            Some(
+                &format!("# mog2rad {}", conversion.trim())
+                    .trim_end()
+                    .to_string(),
+            ),
             &mut w,
         )
         .map_err(|e| g(&e))?;
@@ -726,4 +731,105 @@ pub fn sky_with_background(
         files.push((f.clone(), bytes));
     }
     Ok((format!("{text}{}", r.to_text()), ev, files))
+}
+
+/// The Misc panel's "conversion options" as mog2rad's library options:
+/// mog2rad's own spelling of the options that change the scene
+/// (`--prefix P`, `--units m|keep`, `--up z|keep`, `--torus-step DEG`,
+/// `--torus-tolerance LENGTH`); anything else is an error naming it.
+pub fn conversion_options(words: &str) -> Result<mog2rad::Options, StageError> {
+    let mut o = mog2rad::Options::default();
+    let w: Vec<&str> = words.split_whitespace().collect();
+    let bad = |m: String| err("geometry", format!("misc.conversion_options: {m}"));
+    let mut i = 0;
+    while i < w.len() {
+        let (key, inline) = match w[i].split_once('=') {
+            Some((k, v)) => (k, Some(v)),
+            None => (w[i], None),
+        };
+        let value = match inline {
+            Some(v) => v,
+            None => {
+                i += 1;
+                *w.get(i)
+                    .ok_or_else(|| bad(format!("'{key}' needs a value")))?
+            }
+        };
+        let number = |v: &str| v.parse::<f64>().ok().filter(|x| x.is_finite() && *x > 0.0);
+        match key {
+            "--prefix" => o.prefix = value.to_string(),
+            "--units" => {
+                o.units = match value {
+                    "m" => mog2rad::UnitsMode::Metres,
+                    "keep" => mog2rad::UnitsMode::Keep,
+                    _ => return Err(bad(format!("--units '{value}', expected m or keep"))),
+                }
+            }
+            "--up" => {
+                o.up = match value {
+                    "z" => mog2rad::UpMode::Z,
+                    "keep" => mog2rad::UpMode::Keep,
+                    _ => return Err(bad(format!("--up '{value}', expected z or keep"))),
+                }
+            }
+            "--torus-step" => match number(value).filter(|x| *x <= 360.0) {
+                Some(x) => o.torus = mog2rad::Segmentation::Step(x),
+                None => return Err(bad(format!("--torus-step '{value}', expected degrees in (0, 360]"))),
+            },
+            "--torus-tolerance" => match number(value) {
+                Some(x) => o.torus = mog2rad::Segmentation::Tolerance(x),
+                None => return Err(bad(format!("--torus-tolerance '{value}', expected a positive length"))),
+            },
+            _ => {
+                return Err(bad(format!(
+                    "unknown option '{key}', expected --prefix, --units, --up, --torus-step or --torus-tolerance"
+                )))
+            }
+        }
+        i += 1;
+    }
+    Ok(o)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn conversion_options_are_mog2rads() {
+        let o = conversion_options("--torus-step 5 --units=keep --up keep --prefix m_").unwrap();
+        assert_eq!(o.torus, mog2rad::Segmentation::Step(5.0));
+        assert_eq!(
+            (o.units, o.up, o.prefix.as_str()),
+            (mog2rad::UnitsMode::Keep, mog2rad::UpMode::Keep, "m_")
+        );
+        assert_eq!(
+            conversion_options("--torus-tolerance 0.001").unwrap().torus,
+            mog2rad::Segmentation::Tolerance(0.001)
+        );
+        let e = conversion_options("--torus-step 400").unwrap_err();
+        assert!(e.message.contains("--torus-step '400'"), "{e}");
+        let e = conversion_options("-M x.rad").unwrap_err();
+        assert!(e.message.contains("unknown option '-M'"), "{e}");
+        assert!(conversion_options("--prefix")
+            .unwrap_err()
+            .message
+            .contains("needs a value"));
+        assert_eq!(
+            conversion_options("").unwrap().torus,
+            mog2rad::Segmentation::default()
+        );
+    }
+
+    #[test]
+    fn bundled_options_take_rtrace_spelling_and_refuse_the_unknown() {
+        let o = bundled_options(
+            &[("-ab".into(), vec!["2".into()])],
+            "-aa .1 -ad 512 -av 0 0 0",
+        )
+        .unwrap();
+        assert_eq!((o.ab, o.ad, o.aa), (2, 512, 0.1));
+        assert!(bundled_options(&[], "; touch x").is_err());
+        assert!(bundled_options(&[], "-av 1 1").is_err());
+    }
 }
