@@ -176,11 +176,7 @@ pub fn geometry(mog_bytes: Vec<u8>, name: &str, conversion: &str) -> Result<Geom
             mog::stream::from_records(shared),
             &mut out,
             &m2r,
-            Some(
-                &format!("# mog2rad {}", conversion.trim())
-                    .trim_end()
-                    .to_string(),
-            ),
+            Some(format!("# mog2rad {}", conversion.trim()).trim_end()),
             &mut w,
         )
         .map_err(|e| g(&e))?;
