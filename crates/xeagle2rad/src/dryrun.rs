@@ -97,6 +97,17 @@ pub fn pipeline(
         ));
     }
     if mode != Mode::Convert {
+        let zone = o.bbox.unwrap_or(([0.0; 3], [1.0; 3]));
+        for v in crate::views(o, zone) {
+            s.push_str(&format!(
+                "radpict {} -x {} -y {} {render_opts} {n}_materials.rad {n}_geometry.rad {n}_sky.rad -o {n}_{}.hdr\n",
+                v.radiance_options(),
+                o.xres,
+                o.yres,
+                v.name,
+                n = q(&name)
+            ));
+        }
         s.push_str(&format!(
             "radtrace -h --lux {render_opts} {n}_materials.rad {n}_geometry.rad {n}_sky.rad < sensors.pts > {n}_illuminance.txt\n",
             n = q(&name)
@@ -137,6 +148,7 @@ mod tests {
             "cat 'my mats.rad'",
             "genrad 3 4 11:00",
             "radtrace -h --lux -ab 0",
+            "radpict -vtv",
         ] {
             assert!(p.contains(w), "{w} missing in\n{p}");
         }

@@ -82,7 +82,7 @@ enum Command {
         #[arg(long, value_enum, default_value_t = Renderer::Bundled)]
         renderer: Renderer,
     },
-    /// Print the path of the last report.
+    /// Print the paths of the last pictures (one per view) and the report.
     Show {
         /// The project directory.
         #[arg(default_value = ".")]
@@ -217,14 +217,28 @@ fn body(args: Args) -> Result<(), Failure> {
                 .map_err(|e| input_error(format!("{}: {e}", opath.display())))?;
             let o = options::parse(&text, &opath.display().to_string())
                 .map_err(|e| input_error(format!("{}: {e}", e.loc)))?;
-            let report = dir.join(format!("{}_report.md", run::project_name(&o)));
-            if !report.exists() {
+            let name = run::project_name(&o);
+            // The pictures of the last render, view by view, then the report.
+            let zone = o.bbox.unwrap_or(([0.0; 3], [1.0; 3]));
+            let mut shown = 0;
+            for v in xeagle2rad::views(&o, zone) {
+                let p = dir.join(format!("{name}_{}.png", v.name));
+                if p.exists() {
+                    println!("{}", p.display());
+                    shown += 1;
+                }
+            }
+            let report = dir.join(format!("{name}_report.md"));
+            if report.exists() {
+                println!("{}", report.display());
+                shown += 1;
+            }
+            if shown == 0 {
                 return Err(input_error(format!(
-                    "{}: no report yet: run `xeagle2rad both`",
-                    report.display()
+                    "{}: nothing rendered yet: run `xeagle2rad both`",
+                    dir.display()
                 )));
             }
-            println!("{}", report.display());
             return Ok(());
         }
         Command::Convert(r) => (Mode::Convert, r),

@@ -98,6 +98,12 @@ fn second_run_does_nothing_and_a_touched_material_reruns_only_its_dependents() {
     );
     assert!(report.contains("4 March 11:00"), "{report}");
 
+    // `show` names the picture and the report.
+    let show = run(&["show"], dir.path());
+    assert!(show.status.success());
+    let shown = text(&show.stdout);
+    assert!(shown.contains("testroom_v1.png") && shown.contains("testroom_report.md"), "{shown}");
+
     let second = run(&["both", "--explain"], dir.path());
     assert!(second.status.success());
     assert!(
