@@ -404,8 +404,10 @@ async fn start_run(State(s): State<Arc<Shared>>, headers: HeaderMap, body: Bytes
             }
             Err(e) => json!({"kind": "error", "text": e.to_string()}),
         };
-        ev.send(end);
+        // Free before the last event: a page that starts the next job on
+        // seeing it must not be told one is still running.
         shared.running.store(false, Ordering::SeqCst);
+        ev.send(end);
     });
     axum::Json(json!({"ok": true})).into_response()
 }

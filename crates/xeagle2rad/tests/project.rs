@@ -102,7 +102,10 @@ fn second_run_does_nothing_and_a_touched_material_reruns_only_its_dependents() {
     let show = run(&["show"], dir.path());
     assert!(show.status.success());
     let shown = text(&show.stdout);
-    assert!(shown.contains("testroom_v1.png") && shown.contains("testroom_report.md"), "{shown}");
+    assert!(
+        shown.contains("testroom_v1.png") && shown.contains("testroom_report.md"),
+        "{shown}"
+    );
 
     let second = run(&["both", "--explain"], dir.path());
     assert!(second.status.success());

@@ -528,6 +528,20 @@ fn shell_metacharacters_reach_no_shell() {
     assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
     let end = job_end(s.addr, Duration::from_secs(90));
     assert_eq!(end["kind"], "error", "{end}");
+    // The conversion options are read first, by the geometry step.
+    assert_eq!(
+        end["text"].as_str().unwrap_or(""),
+        "geometry: misc.conversion_options: unknown option '`touch', expected --prefix, --units, --up, --torus-step or --torus-tolerance",
+        "{end}"
+    );
+    // Without them, the renderer's options are refused in their turn.
+    form["misc"]["conversion_options"] = json!("");
+    let r = s.post("/api/save", &form);
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let r = s.post("/api/run", &json!({"mode": "both"}));
+    assert_eq!(r.status, 200, "{}", String::from_utf8_lossy(&r.body));
+    let end = job_end(s.addr, Duration::from_secs(90));
+    assert_eq!(end["kind"], "error", "{end}");
     assert_eq!(
         end["text"].as_str().unwrap_or(""),
         "render: misc.radiance_options: unknown option ';'",
