@@ -674,6 +674,11 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
             ),
         ));
         inputs.push(group_input("renderer", format!("{:?}", settings.renderer)));
+        // How the report computes, so a change of method reruns it.
+        inputs.push(group_input(
+            "report method",
+            "pure Monte Carlo (-aa 0), no ambient guess (-av 0), batches of 4".into(),
+        ));
         inputs.push(version.clone());
         let report_file = f("_report.md");
         let lux_file = f("_illuminance.txt");
@@ -699,6 +704,11 @@ pub fn run(dir: &Path, settings: &RunSettings, ev: &mut dyn Events) -> Result<Ou
             let ab = o.report_bounces.max(o.indirect).to_string();
             report_render.push(("-ab".into(), vec![ab]));
             report_render.push(("-av".into(), vec!["0".into(), "0".into(), "0".into()]));
+            // Pure Monte Carlo: the irradiance cache interpolates records
+            // into sensors that stand inside furniture (light leaks, which
+            // rtrace stops with tests the bundled cache does not have yet).
+            report_render.retain(|(k, _)| k != "-aa");
+            report_render.push(("-aa".into(), vec!["0".into()]));
             let report_string = report_render
                 .iter()
                 .map(|(k, a)| {

@@ -256,6 +256,10 @@ pub fn overcast_sky(diffuse_horizontal: f64) -> String {
     out
 }
 
+/// Sensors traced together against one state of the irradiance cache
+/// (radpict uses the same batch for pixels).
+const SENSOR_BATCH: usize = 4;
+
 /// Illuminance (lux) at each sensor from the bundled renderer over scene
 /// files; pattern files (pictures, data) are found in `dir` first, as
 /// Radiance's `.` in RAYPATH finds them where rad runs.
@@ -269,8 +273,10 @@ pub fn illuminance(
     let pfiles = pattern_files(dir);
     let r = radtrace::Renderer::with_files(&prims, options.clone(), &pfiles)
         .map_err(|e| err("report", e))?;
-    // One batch: with the irradiance cache, the same records for any
-    // thread count (the renderer's rule for batches).
+    // Small batches of a fixed size: with the irradiance cache, the records
+    // one batch makes are seen by the next (a single batch of every sensor
+    // would share none and cost bounce after bounce of fresh hemispheres),
+    // and the result is the same for any thread count.
     let queries: Vec<radtrace::renderer::Query> = sensors
         .iter()
         .enumerate()
@@ -283,7 +289,11 @@ pub fn illuminance(
         })
         .collect();
     let mut lux = Vec::with_capacity(sensors.len());
-    for v in r.trace_batch(&queries) {
+    let results: Vec<_> = queries
+        .chunks(SENSOR_BATCH)
+        .flat_map(|b| r.trace_batch(b))
+        .collect();
+    for v in results {
         let v = v.map_err(|e| err("report", e))?;
         let e = radtrace::run::lux(v);
         if !e.is_finite() || e < 0.0 {
