@@ -238,6 +238,13 @@ fn parse_body(body: &Bytes) -> Result<Value, Response> {
         .map_err(|e| problem(StatusCode::BAD_REQUEST, format!("not JSON: {e}")))
 }
 
+/// A state-changing request carrying a form: the guard, the JSON, then the
+/// options file's reader.
+fn form_request(s: &Shared, headers: &HeaderMap, body: &Bytes) -> Result<Checked, Response> {
+    guard(s, headers)?;
+    checked(&parse_body(body)?)
+}
+
 fn checked(form_v: &Value) -> Result<Checked, Response> {
     form::check(form_v)
         .map_err(|e| problem(StatusCode::BAD_REQUEST, format!("malformed form: {}", e.0)))
@@ -252,14 +259,7 @@ fn invalid(e: &options::OptionsError) -> Response {
 }
 
 async fn validate(State(s): State<Arc<Shared>>, headers: HeaderMap, body: Bytes) -> Response {
-    if let Err(r) = guard(&s, &headers) {
-        return r;
-    }
-    let v = match parse_body(&body) {
-        Ok(v) => v,
-        Err(r) => return r,
-    };
-    match checked(&v) {
+    match form_request(&s, &headers, &body) {
         Ok(Checked::Valid(o, _)) => {
             let mut warnings = Vec::new();
             if o.use_daylight {
@@ -295,14 +295,7 @@ async fn validate(State(s): State<Arc<Shared>>, headers: HeaderMap, body: Bytes)
 }
 
 async fn save(State(s): State<Arc<Shared>>, headers: HeaderMap, body: Bytes) -> Response {
-    if let Err(r) = guard(&s, &headers) {
-        return r;
-    }
-    let v = match parse_body(&body) {
-        Ok(v) => v,
-        Err(r) => return r,
-    };
-    match checked(&v) {
+    match form_request(&s, &headers, &body) {
         Ok(Checked::Valid(_, text)) => {
             let path = s.dir.join(OPTIONS_FILE);
             let written = crate::steps::stage(&path, text.as_bytes())
@@ -490,15 +483,8 @@ async fn report(State(s): State<Arc<Shared>>) -> Response {
 }
 
 async fn bbox(State(s): State<Arc<Shared>>, headers: HeaderMap, body: Bytes) -> Response {
-    if let Err(r) = guard(&s, &headers) {
-        return r;
-    }
-    let v = match parse_body(&body) {
-        Ok(v) => v,
-        Err(r) => return r,
-    };
     // The model the form names, saved or not.
-    let o = match checked(&v) {
+    let o = match form_request(&s, &headers, &body) {
         Ok(Checked::Valid(o, _)) => o,
         Ok(Checked::Invalid(e)) => return invalid(&e),
         Err(r) => return r,
@@ -539,14 +525,7 @@ async fn bbox(State(s): State<Arc<Shared>>, headers: HeaderMap, body: Bytes) -> 
 }
 
 async fn sky_preview(State(s): State<Arc<Shared>>, headers: HeaderMap, body: Bytes) -> Response {
-    if let Err(r) = guard(&s, &headers) {
-        return r;
-    }
-    let v = match parse_body(&body) {
-        Ok(v) => v,
-        Err(r) => return r,
-    };
-    let o = match checked(&v) {
+    let o = match form_request(&s, &headers, &body) {
         Ok(Checked::Valid(o, _)) => o,
         Ok(Checked::Invalid(e)) => return invalid(&e),
         Err(r) => return r,

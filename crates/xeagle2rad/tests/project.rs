@@ -213,6 +213,24 @@ fn the_sun_down_at_22_00_is_a_warning() {
     );
 }
 
+/// `xeagle2rad render --renderer radiance` with real Radiance on PATH and
+/// its library on RAYPATH.
+fn render_with_real_radiance(rad: &testkit::Radiance, dir: &Path) {
+    let path = format!(
+        "{}:{}",
+        rad.bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let b = Command::new(bin())
+        .args(["render", "--renderer", "radiance"])
+        .arg(dir)
+        .env("PATH", path)
+        .env("RAYPATH", format!(".:{}", rad.lib.display()))
+        .output()
+        .unwrap();
+    assert!(b.status.success(), "{}", text(&b.stderr));
+}
+
 fn mean_lux(dir: &Path) -> f64 {
     let t = fs::read_to_string(dir.join("testroom_illuminance.txt")).unwrap();
     let v: Vec<f64> = t
@@ -242,19 +260,7 @@ fn bundled_and_real_radiance_agree_on_the_test_room() {
     let a = run(&["both"], dir.path());
     assert!(a.status.success(), "{}", text(&a.stderr));
     let bundled = mean_lux(dir.path());
-    let path = format!(
-        "{}:{}",
-        rad.bin.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
-    let b = Command::new(bin())
-        .args(["render", "--renderer", "radiance"])
-        .arg(dir.path())
-        .env("PATH", path)
-        .env("RAYPATH", format!(".:{}", rad.lib.display()))
-        .output()
-        .unwrap();
-    assert!(b.status.success(), "{}", text(&b.stderr));
+    render_with_real_radiance(&rad, dir.path());
     let real = mean_lux(dir.path());
     // Mean over the 16 lit sensors of a 1 m grid, -ab 2, -ad 2048 pure
     // Monte Carlo in both: noise on the mean about 1 %; the renderers
@@ -375,19 +381,7 @@ fn the_picture_from_real_rad_agrees_with_the_bundled_one() {
     let a = run(&["both"], dir.path());
     assert!(a.status.success(), "{}", text(&a.stderr));
     let bundled = mean_picture_luminance(&dir.path().join("testroom_v1.hdr"));
-    let path = format!(
-        "{}:{}",
-        rad.bin.display(),
-        std::env::var("PATH").unwrap_or_default()
-    );
-    let b = Command::new(bin())
-        .args(["render", "--renderer", "radiance"])
-        .arg(dir.path())
-        .env("PATH", path)
-        .env("RAYPATH", format!(".:{}", rad.lib.display()))
-        .output()
-        .unwrap();
-    assert!(b.status.success(), "{}", text(&b.stderr));
+    render_with_real_radiance(&rad, dir.path());
     let real = mean_picture_luminance(&dir.path().join("testroom_v1.hdr"));
     let rel = (bundled - real).abs() / real;
     eprintln!(
