@@ -85,27 +85,40 @@ impl Grammar {
                 });
             }
             Record::Vertices(v) => self.vertex_count = Some(v.positions.len()),
-            Record::Face(f) => match self.vertex_count {
-                None => {
-                    return Err(if self.define.is_some() {
-                        "'face' without a 'vertices' table before it in this definition".into()
-                    } else {
-                        "'face' without a 'vertices' table before it".into()
-                    })
-                }
-                Some(n) => {
-                    if let Some(&i) = f.indices.iter().find(|&&i| i as usize >= n) {
-                        return Err(if n == 0 {
-                            format!("face index '{i}' but the vertex table is empty")
-                        } else {
-                            format!("face index '{i}' out of range; the vertex table has {n} vertices (0..{})", n - 1)
-                        });
-                    }
-                }
-            },
+            Record::Face(f) => return self.face_indices(&f.indices),
             _ => {}
         }
         Ok(())
+    }
+
+    /// Notes faces whose indices are `indices` (one face or many one
+    /// after another): each must be in the current vertex table.
+    pub(crate) fn face_indices(&mut self, indices: &[u32]) -> Result<(), String> {
+        self.body_started = true;
+        match self.vertex_count {
+            None => {
+                return Err(if self.define.is_some() {
+                    "'face' without a 'vertices' table before it in this definition".into()
+                } else {
+                    "'face' without a 'vertices' table before it".into()
+                })
+            }
+            Some(n) => {
+                if let Some(&i) = indices.iter().find(|&&i| i as usize >= n) {
+                    return Err(if n == 0 {
+                        format!("face index '{i}' but the vertex table is empty")
+                    } else {
+                        format!("face index '{i}' out of range; the vertex table has {n} vertices (0..{})", n - 1)
+                    });
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// The size of the vertex table faces index now, if any.
+    pub(crate) fn vertex_count(&self) -> Option<usize> {
+        self.vertex_count
     }
 
     /// Checks the end of the stream: no definition left open.

@@ -24,10 +24,12 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
-use crate::Located;
+use crate::text::VertexText;
+use crate::{Face, Loc, Located, Record};
 use std::collections::BTreeMap;
 use std::fmt;
 use std::io;
+use std::sync::Arc;
 
 /// A lossy-but-legal event of an import, already counted where it repeats
 /// (`skipped 12 line elements`); `kind` is a short stable key the binaries
@@ -61,6 +63,45 @@ pub trait Sink {
     /// spare the copy; the default hands [`Sink::record`] a clone.
     fn record_ref(&mut self, rec: &Located) -> io::Result<()> {
         self.record(rec.clone())
+    }
+
+    /// Takes a `vertices` record with the text of its positions (see
+    /// [`crate::text`]). A sink that writes text copies it rather than
+    /// printing the numbers again; the default ignores the text.
+    fn vertices_text(&mut self, rec: &Located, text: &VertexText) -> io::Result<()> {
+        let _ = text;
+        self.record_ref(rec)
+    }
+
+    /// Takes a run of faces of the current vertex table: face k has
+    /// `arities[k]` indices, one after another in `indices`, and was read
+    /// at `lines[k]` (line, column) of `file`. A text sink writes them in
+    /// one go; the default hands each to [`Sink::record_ref`].
+    fn faces(
+        &mut self,
+        file: &Arc<str>,
+        indices: &[u32],
+        arities: &[u32],
+        lines: &[(u32, u32)],
+    ) -> io::Result<()> {
+        // One face record, refilled for every face: no allocation per face.
+        let mut slot = Located {
+            loc: Loc::new(file.clone(), 0, 0),
+            record: Record::Face(Face {
+                indices: Vec::with_capacity(8),
+            }),
+        };
+        let mut at = 0usize;
+        for (&n, &(line, col)) in arities.iter().zip(lines) {
+            (slot.loc.line, slot.loc.col) = (line, col);
+            if let Record::Face(f) = &mut slot.record {
+                f.indices.clear();
+                f.indices.extend_from_slice(&indices[at..at + n as usize]);
+            }
+            at += n as usize;
+            self.record_ref(&slot)?;
+        }
+        Ok(())
     }
 }
 

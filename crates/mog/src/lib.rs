@@ -96,6 +96,7 @@ pub mod scene;
 pub mod share;
 pub mod split;
 pub mod stream;
+pub mod text;
 pub mod write;
 
 pub use error::{NumberFault, ReadError, VertexOf};

@@ -15,6 +15,7 @@
 use crate::error::{NumberFault, ReadError, VertexOf};
 use crate::grammar::Grammar;
 use crate::record::*;
+use crate::text::VertexText;
 use glam::DVec3;
 use nom::number::complete::recognize_float;
 use std::io::BufRead;
@@ -41,6 +42,10 @@ pub struct Reader<R> {
     toks: Vec<(usize, usize)>,
     state: State,
     grammar: Grammar,
+    /// Keep the text of `vertices` tables (see [`Reader::keep_vertex_text`]).
+    keep_text: bool,
+    vtext: VertexText,
+    last_text: Option<VertexText>,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -71,7 +76,23 @@ impl<R: BufRead> Reader<R> {
             toks: Vec::new(),
             state: State::Start,
             grammar: Grammar::default(),
+            keep_text: false,
+            vtext: VertexText::new(),
+            last_text: None,
         }
+    }
+
+    /// Keeps the text of each `vertices` table's positions as read (see
+    /// [`crate::text`]), for a writer that copies it; off by default, when
+    /// it costs nothing.
+    pub fn keep_vertex_text(&mut self, on: bool) {
+        self.keep_text = on;
+    }
+
+    /// The text of the last `vertices` record read, when kept; `None`
+    /// once taken (take it after each `vertices` record).
+    pub fn take_vertex_text(&mut self) -> Option<VertexText> {
+        self.last_text.take()
     }
 
     /// The name used in locations.
@@ -251,6 +272,7 @@ impl<R: BufRead> Reader<R> {
         nums: usize,
         what: &'static str,
         start: &Loc,
+        text: bool,
         mut each: impl FnMut(&[f64]),
     ) -> Res<()> {
         let mut buf = [0.0f64; 8];
@@ -262,7 +284,7 @@ impl<R: BufRead> Reader<R> {
             of: n,
         };
         for k in 0..n {
-            if self.fast_vertex(nums, &mut buf) {
+            if self.fast_vertex(nums, &mut buf, text) {
                 each(&buf[..nums]);
                 continue;
             }
@@ -300,6 +322,11 @@ impl<R: BufRead> Reader<R> {
                     found: have,
                 });
             }
+            if text {
+                let line = self.line.as_bytes();
+                let t = |i: usize| &line[self.toks[i].0..self.toks[i].1];
+                self.vtext.push_tokens([t(0), t(1), t(2)]);
+            }
             each(&buf[..nums]);
             self.have_line = false;
         }
@@ -308,7 +335,7 @@ impl<R: BufRead> Reader<R> {
 
     fn read_loop(&mut self, n: usize, what: &'static str, start: &Loc) -> Res<Vec<DVec3>> {
         let mut pts = Vec::with_capacity(n.min(1 << 12));
-        self.vertex_lines(n, 3, what, start, |v| {
+        self.vertex_lines(n, 3, what, start, false, |v| {
             pts.push(DVec3::new(v[0], v[1], v[2]))
         })?;
         Ok(pts)
@@ -495,7 +522,9 @@ impl<R: BufRead> Reader<R> {
                     normals: normals.then(|| Vec::with_capacity(cap)),
                     uvs: uv.then(|| Vec::with_capacity(cap)),
                 };
-                self.vertex_lines(n, nums, "vertices", &loc, |x| {
+                let text = self.keep_text;
+                self.vtext.clear();
+                self.vertex_lines(n, nums, "vertices", &loc, text, |x| {
                     v.positions.push(DVec3::new(x[0], x[1], x[2]));
                     let mut k = 3;
                     if let Some(ns) = &mut v.normals {
@@ -506,6 +535,9 @@ impl<R: BufRead> Reader<R> {
                         uvs.push([x[k], x[k + 1]]);
                     }
                 })?;
+                if text {
+                    self.last_text = Some(std::mem::take(&mut self.vtext));
+                }
                 return self.finish_record(loc, Record::Vertices(v));
             }
             "face" => {
@@ -658,43 +690,9 @@ impl<R: BufRead> Reader<R> {
             return None;
         };
         let buf = self.input.fill_buf().ok()?;
-        let rest = buf.strip_prefix(b"face")?;
-        if !rest.first().is_some_and(|&c| c == b' ' || c == b'\t') {
-            return None;
-        }
         face.indices.clear();
-        // One pass over the line's bytes: digits into the index being
-        // read, a blank or the newline ends it; anything else, a token of
-        // more than 9 digits or no newline in the buffer leaves the line to
-        // the general path.
-        let (mut v, mut len, mut nl) = (0u32, 0u32, 1);
-        loop {
-            let c = *rest.get(nl)?;
-            match c {
-                b'0'..=b'9' => {
-                    if len == 9 {
-                        return None;
-                    }
-                    v = v * 10 + u32::from(c - b'0');
-                    len += 1;
-                }
-                b' ' | b'\t' | b'\n' => {
-                    if len > 0 {
-                        face.indices.push(v);
-                        (v, len) = (0, 0);
-                    }
-                    if c == b'\n' {
-                        break;
-                    }
-                }
-                _ => return None,
-            }
-            nl += 1;
-        }
-        if face.indices.len() < 3 {
-            return None;
-        }
-        self.input.consume(4 + nl + 1);
+        let len = face_line(buf, usize::MAX, &mut face.indices)?;
+        self.input.consume(len);
         self.line_no = self.line_no.saturating_add(1);
         if !Arc::ptr_eq(&slot.loc.file, &self.file) {
             slot.loc.file = self.file.clone();
@@ -713,21 +711,80 @@ impl<R: BufRead> Reader<R> {
         )
     }
 
+    /// A run of face lines of the common form (as [`Reader::next_into`]
+    /// reads one) whose indices are all in the current vertex table, at
+    /// most `max`: their indices one after another into `indices`, the
+    /// number of each face's into `arities` (both cleared first). Returns
+    /// the first face's line and the number of faces; 0 when the next line
+    /// is no such face, or an index is out of range, which
+    /// [`Reader::next_into`] then reads and judges. For a converter of
+    /// large meshes, which spares a record per face.
+    pub fn next_faces(
+        &mut self,
+        indices: &mut Vec<u32>,
+        arities: &mut Vec<u32>,
+        max: usize,
+    ) -> (u32, usize) {
+        indices.clear();
+        arities.clear();
+        let first = self.line_no.saturating_add(1);
+        let table = match self.grammar.vertex_count() {
+            Some(n) if self.state == State::Body && !self.have_line => n,
+            _ => return (first, 0),
+        };
+        let mut count = 0;
+        // Buffer by buffer: the line that ends one run may be split between
+        // two, and is read whole after the refill.
+        while count < max {
+            let Ok(buf) = self.input.fill_buf() else {
+                break;
+            };
+            let mut used = 0;
+            while count < max {
+                let before = indices.len();
+                match face_line(&buf[used..], table, indices) {
+                    Some(len) => {
+                        arities.push((indices.len() - before) as u32);
+                        used += len;
+                        count += 1;
+                    }
+                    None => break,
+                }
+            }
+            if used == 0 {
+                break;
+            }
+            self.input.consume(used);
+        }
+        self.line_no = self.line_no.saturating_add(count as u32);
+        (first, count)
+    }
+
     /// The `nums` numbers of a vertex line of the common form (short
     /// decimals [`fast_decimal`] reads, blanks between, `\n` at the end)
     /// straight from the input's buffer into `out`; false, with nothing
     /// consumed, for any other line.
-    fn fast_vertex(&mut self, nums: usize, out: &mut [f64; 8]) -> bool {
+    fn fast_vertex(&mut self, nums: usize, out: &mut [f64; 8], text: bool) -> bool {
         if self.have_line {
             return false;
         }
         let Ok(buf) = self.input.fill_buf() else {
             return false;
         };
-        let Some(nl) = buf.iter().position(|&c| c == b'\n') else {
+        if nums == 3 && text {
+            if let Some(len) = text_position(buf, out, &mut self.vtext) {
+                self.input.consume(len);
+                self.line_no = self.line_no.saturating_add(1);
+                return true;
+            }
+        }
+        let Some(nl) = memchr::memchr(b'\n', buf) else {
             return false;
         };
         let mut k = 0;
+        // The positions' text, when kept and every one has it.
+        let mut xyz: [&[u8]; 3] = [&[]; 3];
+        let mut texts = text;
         for t in buf[..nl].split(|&c| c == b' ' || c == b'\t') {
             if t.is_empty() {
                 continue;
@@ -735,14 +792,32 @@ impl<R: BufRead> Reader<R> {
             if k == nums {
                 return false;
             }
-            match fast_decimal(t) {
-                Some(x) => out[k] = x,
-                None => return false,
+            // Text and value in one pass where the text is wanted.
+            match (k < 3 && texts)
+                .then(|| numtext::canonical_decimal(t))
+                .flatten()
+            {
+                Some((c, x)) => {
+                    out[k] = x;
+                    xyz[k] = c;
+                }
+                None => {
+                    texts &= k >= 3;
+                    match fast_decimal(t) {
+                        Some(x) => out[k] = x,
+                        None => return false,
+                    }
+                }
             }
             k += 1;
         }
         if k != nums {
             return false;
+        }
+        if texts {
+            self.vtext.push_canonical(xyz);
+        } else if text {
+            self.vtext.push_none();
         }
         self.input.consume(nl + 1);
         self.line_no = self.line_no.saturating_add(1);
@@ -974,6 +1049,80 @@ pub fn parse_number(t: &str) -> Result<f64, NumberFault> {
         Ok(_) => Err(NumberFault::NotFinite { found: shorten(t) }),
         Err(_) => Err(NumberFault::NotANumber { found: shorten(t) }),
     }
+}
+
+/// A position line of three canonical decimals
+/// ([`numtext::canonical_decimal_prefix`]) at the start of `buf`, blanks
+/// between, `\n` at the end, read in one pass: the values into `out`, the
+/// text into `text`. Returns the line's length with its newline; `None`,
+/// with nothing changed, for any other line, which the general reading
+/// takes.
+#[inline]
+fn text_position(buf: &[u8], out: &mut [f64; 8], text: &mut VertexText) -> Option<usize> {
+    let mut xyz: [&[u8]; 3] = [&[]; 3];
+    let mut i = 0;
+    for k in 0..3 {
+        while let Some(b' ' | b'\t') = buf.get(i) {
+            i += 1;
+        }
+        let (t, x, n) = numtext::canonical_decimal_prefix(&buf[i..])?;
+        i += n;
+        if !matches!(buf.get(i), Some(b' ' | b'\t' | b'\n')) {
+            return None;
+        }
+        (xyz[k], out[k]) = (t, x);
+    }
+    while let Some(b' ' | b'\t') = buf.get(i) {
+        i += 1;
+    }
+    if buf.get(i) != Some(&b'\n') {
+        return None;
+    }
+    text.push_canonical(xyz);
+    Some(i + 1)
+}
+
+/// The common face line at the start of `buf`: `face` and three or more
+/// indices below `table` of at most 9 digits, blanks between, `\n` at the
+/// end. Pushes the indices and returns the line's length with its newline;
+/// `None`, with `out` as it was, for any other line (including one that
+/// does not end within `buf`), which the general path reads and judges.
+#[inline]
+fn face_line(buf: &[u8], table: usize, out: &mut Vec<u32>) -> Option<usize> {
+    let rest = buf.strip_prefix(b"face")?;
+    if !rest.first().is_some_and(|&c| c == b' ' || c == b'\t') {
+        return None;
+    }
+    let start = out.len();
+    // Blanks, then an index's digits, to the newline.
+    let mut i = 1;
+    loop {
+        while let Some(b' ' | b'\t') = rest.get(i) {
+            i += 1;
+        }
+        match rest.get(i) {
+            Some(b'\n') => break,
+            Some(b'0'..=b'9') => {}
+            _ => {
+                out.truncate(start);
+                return None;
+            }
+        }
+        let (v, n) = numtext::leading_digits(&rest[i..]);
+        i += n;
+        // An index of at most 9 digits ends at a blank or the newline.
+        if n > 9 || !matches!(rest.get(i), Some(b' ' | b'\t' | b'\n')) || v as usize >= table {
+            out.truncate(start);
+            return None;
+        }
+        out.push(v as u32);
+    }
+    if out.len() - start < 3 {
+        out.truncate(start);
+        return None;
+    }
+    let nl = i;
+    Some(4 + nl + 1)
 }
 
 /// The number of a token's bytes when it is one of the common decimals

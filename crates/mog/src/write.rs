@@ -5,6 +5,7 @@
 
 use crate::grammar::Grammar;
 use crate::record::*;
+use crate::text::VertexText;
 use glam::DVec3;
 use std::fmt::Write as _;
 use std::io::{self, Write};
@@ -128,7 +129,14 @@ pub struct Writer<W: Write> {
     out: W,
     grammar: Grammar,
     buf: String,
+    /// Copied vertex text, gathered for one write.
+    raw: Vec<u8>,
 }
+
+/// Text gathered by the copying paths before one write: at least a
+/// `BufWriter`'s usual capacity, so that one around the output passes it
+/// through instead of copying it again.
+const RAW_BYTES: usize = 1 << 18;
 
 fn invalid(msg: String) -> io::Error {
     io::Error::new(io::ErrorKind::InvalidInput, msg)
@@ -153,6 +161,7 @@ impl<W: Write> Writer<W> {
             out,
             grammar: Grammar::default(),
             buf: String::with_capacity(256),
+            raw: Vec::new(),
         })
     }
 
@@ -165,6 +174,107 @@ impl<W: Write> Writer<W> {
         self.buf.clear();
         format_record(&mut self.buf, rec);
         self.out.write_all(self.buf.as_bytes())
+    }
+
+    /// Writes a `vertices` record whose positions have the text `text`
+    /// (see [`crate::text`]): the text is copied, only vertices without
+    /// one are printed. The bytes are those of [`Writer::write`]. Any other
+    /// record, a table with normals or uvs, or text of another length takes
+    /// [`Writer::write`].
+    pub fn write_vertices_text(&mut self, rec: &Record, text: &VertexText) -> io::Result<()> {
+        let Record::Vertices(v) = rec else {
+            return self.write(rec);
+        };
+        if v.normals.is_some() || v.uvs.is_some() || text.len() != v.positions.len() {
+            return self.write(rec);
+        }
+        debug_assert!(
+            text.agrees_with(&v.positions),
+            "vertex text differs from its positions"
+        );
+        rec.validate().map_err(invalid)?;
+        self.grammar.accept(rec).map_err(invalid)?;
+        self.buf.clear();
+        let _ = write!(self.buf, "vertices {}", v.positions.len());
+        self.out.write_all(self.buf.as_bytes())?;
+        self.raw.clear();
+        for (i, &p) in v.positions.iter().enumerate() {
+            self.raw.push(b'\n');
+            match text.window(i) {
+                // The whole window, then cut: constant-length copies.
+                Some((w, n)) => {
+                    let start = self.raw.len();
+                    self.raw.extend_from_slice(w);
+                    self.raw.truncate(start + n);
+                }
+                None => {
+                    self.buf.clear();
+                    vertex_line(&mut self.buf, p);
+                    self.raw.extend_from_slice(self.buf.as_bytes());
+                }
+            }
+            if self.raw.len() >= RAW_BYTES {
+                self.out.write_all(&self.raw)?;
+                self.raw.clear();
+            }
+        }
+        self.raw.push(b'\n');
+        self.out.write_all(&self.raw)
+    }
+
+    /// Writes a run of faces of the current vertex table: face k has
+    /// `arities[k]` indices, the faces' indices one after another in
+    /// `indices`. The bytes are those of [`Writer::write`] for each face,
+    /// gathered into large writes; a face of fewer than 3 indices, an
+    /// index outside the table or arities that do not add up to
+    /// `indices.len()` is an `InvalidInput` error and nothing is written.
+    pub fn write_faces(&mut self, indices: &[u32], arities: &[u32]) -> io::Result<()> {
+        if arities.iter().map(|&a| a as usize).sum::<usize>() != indices.len() {
+            return Err(invalid(
+                "face arities do not add up to the indices given".into(),
+            ));
+        }
+        if arities.iter().any(|&a| a < 3) {
+            return Err(invalid(
+                "face with fewer than 3 indices; expected at least 3".into(),
+            ));
+        }
+        self.grammar.face_indices(indices).map_err(invalid)?;
+        self.raw.clear();
+        let mut at = 0;
+        for &a in arities {
+            let face = &indices[at..at + a as usize];
+            at += a as usize;
+            if let [i, j, k] = *face {
+                // A triangle's line in a stack buffer, appended whole and
+                // cut: constant-length copies, not a memcpy call per index.
+                let mut line = [0u8; 48];
+                line[..4].copy_from_slice(b"face");
+                let mut n = 4;
+                for x in [i, j, k] {
+                    line[n] = b' ';
+                    n += 1 + put_u32(&mut line[n + 1..], x);
+                }
+                line[n] = b'\n';
+                let start = self.raw.len();
+                self.raw.extend_from_slice(&line);
+                self.raw.truncate(start + n + 1);
+            } else {
+                let mut line = [0u8; 11];
+                self.raw.extend_from_slice(b"face");
+                for &i in face {
+                    line[0] = b' ';
+                    let n = 1 + put_u32(&mut line[1..], i);
+                    self.raw.extend_from_slice(&line[..n]);
+                }
+                self.raw.push(b'\n');
+            }
+            if self.raw.len() >= RAW_BYTES {
+                self.out.write_all(&self.raw)?;
+                self.raw.clear();
+            }
+        }
+        self.out.write_all(&self.raw)
     }
 
     /// Checks the stream is complete (no open `define`) and flushes.

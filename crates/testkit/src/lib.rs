@@ -19,6 +19,9 @@
 //!   test` would pass without comparing anything. `RADIANCE_SKIP=1` is the
 //!   explicit opt-out (ignored under `CI=true`, which always fails).
 //!
+//! * [`meshgen`]: random MOG mesh text (every spelling of a coordinate)
+//!   for property tests of the copying and run-reading paths.
+//!
 //! ```
 //! use testkit::{numeric_diff, Tol};
 //! // Numbers compare with a tolerance, words exactly.
@@ -30,6 +33,7 @@
 #![warn(missing_docs)]
 
 pub mod cases;
+pub mod meshgen;
 pub mod mutate;
 
 pub use cases::{golden_cases, Golden, Outcome};
