@@ -93,6 +93,23 @@ pub trait PrimitiveSink {
         };
         self.primitive(&p)
     }
+
+    /// [`PrimitiveSink::polygon`] with the text of each point where it is
+    /// known: `text[i]` is `x y z` of `pts[i]` exactly as this crate's
+    /// writer prints it (the canonical text of `numtext`), e.g. copied
+    /// from the input, as a [`PointWindow`]. A text writer copies it; the
+    /// default ignores it.
+    fn polygon_text(
+        &mut self,
+        modifier: &str,
+        ident: &str,
+        pts: &[[f64; 3]],
+        text: &[Option<PointWindow<'_>>],
+        loc: &Loc,
+    ) -> io::Result<()> {
+        let _ = text;
+        self.polygon(modifier, ident, pts, loc)
+    }
 }
 
 /// In memory, for the renderer: comments are dropped, commands refused.
@@ -135,6 +152,16 @@ impl<S: PrimitiveSink + ?Sized> PrimitiveSink for &mut S {
         loc: &Loc,
     ) -> io::Result<()> {
         (**self).polygon(modifier, ident, pts, loc)
+    }
+    fn polygon_text(
+        &mut self,
+        modifier: &str,
+        ident: &str,
+        pts: &[[f64; 3]],
+        text: &[Option<PointWindow<'_>>],
+        loc: &Loc,
+    ) -> io::Result<()> {
+        (**self).polygon_text(modifier, ident, pts, text, loc)
     }
 }
 
@@ -207,6 +234,27 @@ impl PointText {
             slot.text[..len].copy_from_slice(&out[start..]);
         }
     }
+}
+
+/// The text of a point for [`PrimitiveSink::polygon_text`]: its first
+/// `.1` bytes of the window `.0`. A copy of a constant length is a few
+/// vector moves, one of the text's own length a call to `memcpy`, and a
+/// mesh copies three texts a face.
+pub type PointWindow<'a> = (&'a [u8; POINT_WINDOW], usize);
+
+/// Bytes of a [`PointWindow`].
+pub const POINT_WINDOW: usize = 64;
+
+/// True when `t` is what the writer prints for `p` (debug checks).
+fn text_is(t: &[u8], p: [f64; 3]) -> bool {
+    let mut v = Vec::new();
+    for (i, &x) in p.iter().enumerate() {
+        if i > 0 {
+            v.push(b' ');
+        }
+        push_f64(&mut v, x);
+    }
+    v == t
 }
 
 /// Writes primitives as Radiance scene text over any byte sink. It keeps
@@ -408,6 +456,45 @@ impl<W: Write> PrimitiveSink for Writer<W> {
         self.maybe_flush()
     }
 
+    fn polygon_text(
+        &mut self,
+        modifier: &str,
+        ident: &str,
+        pts: &[[f64; 3]],
+        text: &[Option<PointWindow<'_>>],
+        _loc: &Loc,
+    ) -> io::Result<()> {
+        debug_assert_eq!(pts.len(), text.len());
+        self.buf.push(b'\n');
+        self.word(modifier);
+        self.buf.extend_from_slice(b" polygon ");
+        self.word(ident);
+        if pts.len() == 3 {
+            self.buf.extend_from_slice(b"\n0\n0\n9");
+        } else {
+            self.buf.extend_from_slice(b"\n0\n0\n");
+            push_usize(&mut self.buf, 3 * pts.len());
+        }
+        for (&p, t) in pts.iter().zip(text) {
+            self.buf.extend_from_slice(b"\n\t");
+            match *t {
+                Some((w, n)) => {
+                    debug_assert!(text_is(&w[..n], p), "point text {:?} is not {p:?}", &w[..n]);
+                    // The whole window, then cut (see PointWindow).
+                    let start = self.buf.len();
+                    self.buf.extend_from_slice(w);
+                    self.buf.truncate(start + n);
+                }
+                None => self
+                    .points
+                    .get_or_insert_with(|| Box::new(PointText::new()))
+                    .append(p, &mut self.buf),
+            }
+        }
+        self.buf.push(b'\n');
+        self.maybe_flush()
+    }
+
     fn comment(&mut self, text: &str) -> io::Result<()> {
         self.buf.push(b'#');
         self.buf.extend_from_slice(text.as_bytes());
@@ -463,6 +550,47 @@ mod tests {
         }
         assert!(needs_quotes(""));
         assert!(!needs_quotes("band0_0.123456789-é"));
+    }
+
+    #[test]
+    fn polygon_text_is_the_polygon_it_copies() {
+        // Points with and without text, a triangle and a quad, quoted words.
+        let pts = [
+            [0.0, 0.0, 0.0],
+            [1.5, -0.25, 1e-7],
+            [0.3, 2.0, 3.0],
+            [-4.0, 0.5, 1e9],
+        ];
+        let mut windows = Vec::new();
+        for p in &pts {
+            let mut v = Vec::new();
+            for (i, &x) in p.iter().enumerate() {
+                if i > 0 {
+                    v.push(b' ');
+                }
+                push_f64(&mut v, x);
+            }
+            let mut w = [b'#'; POINT_WINDOW];
+            w[..v.len()].copy_from_slice(&v);
+            windows.push((w, v.len()));
+        }
+        for n in [3, 4] {
+            for with in [[true, true, true, true], [true, false, true, false]] {
+                let text: Vec<Option<PointWindow>> = (0..n)
+                    .map(|i| with[i].then(|| (&windows[i].0, windows[i].1)))
+                    .collect();
+                let mut a = Writer::new(Vec::new());
+                a.polygon_text("my mat", "wall.7", &pts[..n], &text, &Loc::generated())
+                    .unwrap();
+                let mut b = Writer::new(Vec::new());
+                b.polygon("my mat", "wall.7", &pts[..n], &Loc::generated())
+                    .unwrap();
+                assert_eq!(
+                    String::from_utf8(a.into_inner().unwrap()).unwrap(),
+                    String::from_utf8(b.into_inner().unwrap()).unwrap()
+                );
+            }
+        }
     }
 
     #[test]
