@@ -32,6 +32,9 @@
 
 #![warn(missing_docs)]
 
+mod background;
+pub use background::{Background, BACKGROUND_BYTES};
+
 use std::ffi::OsString;
 use std::fmt;
 use std::fs::File;
