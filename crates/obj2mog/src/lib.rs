@@ -112,7 +112,12 @@ pub fn import_path(path: &Path, opts: &Options, sink: &mut dyn Sink) -> Result<R
     if o.base_dir.as_os_str().is_empty() {
         o.base_dir = stream::base_dir_of(path);
     }
-    import(BufReader::with_capacity(1 << 16, f), &name, &o, sink)
+    import(
+        BufReader::with_capacity(stream::READ_BYTES, f),
+        &name,
+        &o,
+        sink,
+    )
 }
 
 /// A whole conversion in memory (tests, small files); [`import`] streams.

@@ -80,6 +80,9 @@ fn run(args: &Args) -> Result<(), Failure> {
         base_dir: PathBuf::from("."),
     };
     let (_, input) = cliutil::open_input(args.file.as_deref())?;
+    // A buffer of megabytes: vertex lines are read two halves of it at a
+    // time (its reads pass the small buffer underneath).
+    let input = std::io::BufReader::with_capacity(obj2mog::stream::READ_BYTES, input);
     if !stdin {
         let p = args.file.as_deref().expect("a file");
         if let Some(d) = p.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -105,12 +108,9 @@ fn run(args: &Args) -> Result<(), Failure> {
     // a partial stream on standard output (exit 1) and leaves no `-o` file.
     cliutil::grow_pipes();
     let out = Deferred {
-        // Large writes: fewer system calls, and fewer wake-ups of the
-        // reader at a pipe's other end.
-        out: std::io::BufWriter::with_capacity(
-            WRITE_BYTES,
-            Output::create(args.output.as_deref())?,
-        ),
+        // Large writes from a thread of their own: this stage goes on
+        // converting while a burst of output waits for room in the pipe.
+        out: cliutil::Background::new(Output::create(args.output.as_deref())?)?,
         buf: Vec::with_capacity(DEFER),
         through: false,
     };
@@ -127,9 +127,7 @@ fn run(args: &Args) -> Result<(), Failure> {
     w.finish()?;
     warnings.summarize();
     let out = sink.0.into_inner().finish()?;
-    out.into_inner()
-        .map_err(|e| Failure::from(e.into_error()))?
-        .finish()
+    out.finish()?.finish()
 }
 
 /// Records written as they come; a face the importer keeps is written
@@ -142,6 +140,22 @@ impl<W: Write> mog::import::Sink for MogOut<W> {
     }
     fn record_ref(&mut self, r: &mog::Located) -> std::io::Result<()> {
         self.0.write(&r.record)
+    }
+    fn vertices_text(
+        &mut self,
+        r: &mog::Located,
+        text: &mog::text::VertexText,
+    ) -> std::io::Result<()> {
+        self.0.write_vertices_text(&r.record, text)
+    }
+    fn faces(
+        &mut self,
+        _file: &std::sync::Arc<str>,
+        indices: &[u32],
+        arities: &[u32],
+        _lines: &[(u32, u32)],
+    ) -> std::io::Result<()> {
+        self.0.write_faces(indices, arities)
     }
 }
 
@@ -192,9 +206,6 @@ fn failure(e: obj2mog::Error) -> Failure {
         other => Failure::Input(other.to_string()),
     }
 }
-
-/// Bytes written at a time.
-const WRITE_BYTES: usize = 1 << 18;
 
 #[cfg(test)]
 mod tests {

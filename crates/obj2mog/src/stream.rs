@@ -22,7 +22,8 @@
 
 use crate::{matinfo, Error, Options, NO_MATERIAL};
 use mog::import::{Report, Resolver, Sink, Warning};
-use mog::{Face, Loc, Located, Record, Vertices};
+use mog::text::VertexText;
+use mog::{Loc, Located, Record, Vertices};
 use std::collections::{BTreeMap, HashMap};
 use std::hash::{BuildHasherDefault, Hasher};
 use std::io::BufRead;
@@ -206,6 +207,13 @@ struct State<'a> {
     opts: &'a Options,
     sink: &'a mut dyn Sink,
     positions: Vec<[f64; 3]>,
+    /// The text of each position, made once from its tokens: a vertex is
+    /// written into every chunk that uses it, copied, not printed again.
+    position_text: VertexText,
+    /// The current chunk's table text, reused.
+    chunk_text: VertexText,
+    /// Threads the machine runs at once.
+    threads: usize,
     uvs: Vec<[f64; 2]>,
     normals: Vec<[f64; 3]>,
     /// For position-only corners: the local index of global vertex v in the
@@ -252,6 +260,9 @@ pub fn import(
         opts,
         sink,
         positions: Vec::new(),
+        position_text: Default::default(),
+        chunk_text: Default::default(),
+        threads: std::thread::available_parallelism().map_or(1, usize::from),
         uvs: Vec::new(),
         normals: Vec::new(),
         local: Vec::new(),
@@ -287,7 +298,57 @@ pub fn import(
     let mut joined: Vec<u8> = Vec::new();
     let mut toks: Vec<(usize, usize)> = Vec::with_capacity(16);
     let mut lno: u32 = 0;
+    // Bytes read so far, and where a block of vertex lines may next be
+    // tried (not again within a buffer where one stopped early).
+    let (mut pos, mut no_block_before) = (0u64, 0u64);
     loop {
+        // Most lines are plain faces and vertices: read them in the
+        // input's buffer, without copying the line out (what follows does,
+        // for the rest and for any line these refuse).
+        if lno > 0 {
+            let chunk = input.fill_buf().map_err(|e| Error::File {
+                file: file_name.to_string(),
+                message: format!("cannot read: {e}"),
+            })?;
+            if st.threads > 1
+                && chunk.len() >= 2 * MIN_HALF
+                && pos >= no_block_before
+                && matches!(chunk, [b'v', c, ..] if is_blank(*c))
+            {
+                let (n, lines) = st.vertex_block(chunk);
+                if n == 0 {
+                    no_block_before = pos + chunk.len().min(READ_BYTES) as u64;
+                } else {
+                    input.consume(n);
+                    pos += n as u64;
+                    lno += lines;
+                    continue;
+                }
+            }
+            let chunk = input.fill_buf().map_err(|e| Error::File {
+                file: file_name.to_string(),
+                message: format!("cannot read: {e}"),
+            })?;
+            let used = match chunk {
+                // A face is read to its newline in one pass.
+                [b'f', c, ..] if is_blank(*c) => st.plain_face(chunk, lno + 1, true)?,
+                [b'v', c, ..] if is_blank(*c) => st.text_vertex(chunk).or_else(|| {
+                    memchr::memchr(b'\n', chunk)
+                        .filter(|&nl| {
+                            let line = trim_eol(&chunk[..=nl]);
+                            line.last() != Some(&b'\\') && st.plain_vertex(line)
+                        })
+                        .map(|nl| nl + 1)
+                }),
+                _ => None,
+            };
+            if let Some(n) = used {
+                input.consume(n);
+                pos += n as u64;
+                lno += 1;
+                continue;
+            }
+        }
         buf.clear();
         let n = input.read_until(b'\n', &mut buf).map_err(|e| Error::File {
             file: file_name.to_string(),
@@ -296,6 +357,7 @@ pub fn import(
         if n == 0 {
             break;
         }
+        pos += n as u64;
         lno += 1;
         let first_line = lno;
         let mut line = trim_eol(&buf);
@@ -316,6 +378,7 @@ pub fn import(
                 if n == 0 {
                     break;
                 }
+                pos += n as u64;
                 lno += 1;
                 let next = trim_eol(&buf);
                 joined.push(b' ');
@@ -329,7 +392,7 @@ pub fn import(
             }
             line = &joined;
         }
-        if st.plain_face(line, first_line)? {
+        if st.plain_face(line, first_line, false)?.is_some() {
             continue;
         }
         // ASCII (nearly every line) is UTF-8: the full check only for the rest.
@@ -348,6 +411,115 @@ pub fn import(
     }
     st.flush()?;
     Ok(st.finish())
+}
+
+/// Bytes obj2mog's input buffer holds: vertex lines are read two halves
+/// of it at a time ([`State::vertex_block`]).
+pub const READ_BYTES: usize = 1 << 22;
+
+/// Smallest half worth a thread of its own.
+const MIN_HALF: usize = 1 << 18;
+
+/// The commonest vertex line, `v` and three canonical decimals
+/// ([`numtext::canonical_decimal_prefix`]) to the newline, at the start
+/// of `buf`, read in one pass into `positions` and `text`; the bytes read,
+/// or `None` (nothing done) for any other line.
+fn text_vertex_line(
+    buf: &[u8],
+    positions: &mut Vec<[f64; 3]>,
+    text: &mut VertexText,
+) -> Option<usize> {
+    if !matches!(buf, [b'v', c, ..] if is_blank(*c)) {
+        return None;
+    }
+    let mut texts: [&[u8]; 3] = [&[]; 3];
+    let mut xyz = [0.0f64; 3];
+    let mut i = 1;
+    let blank = |c: Option<&u8>| c.is_some_and(|&c| is_blank(c) && c != b'\n');
+    for k in 0..3 {
+        while blank(buf.get(i)) {
+            i += 1;
+        }
+        let (t, x, n) = numtext::canonical_decimal_prefix(buf.get(i..)?)?;
+        i += n;
+        if !buf.get(i).is_some_and(|&c| is_blank(c)) {
+            return None;
+        }
+        (texts[k], xyz[k]) = (t, x);
+    }
+    while blank(buf.get(i)) {
+        i += 1;
+    }
+    if buf.get(i) != Some(&b'\n') {
+        return None;
+    }
+    positions.push(xyz);
+    text.push_canonical(texts);
+    Some(i + 1)
+}
+
+/// The common vertex, `v` and three numbers of the common form
+/// ([`mog::read::parse_common_number`]; `line` without its newline), read
+/// without the general tokenizer; false (and nothing done) for any other
+/// line, which the general path reads and judges.
+fn plain_vertex_line(line: &[u8], positions: &mut Vec<[f64; 3]>, text: &mut VertexText) -> bool {
+    if !matches!(line, [b'v', c, ..] if is_blank(*c)) || line.last() == Some(&b'\\') {
+        return false;
+    }
+    let mut texts: [&[u8]; 3] = [&[]; 3];
+    let mut all_text = true;
+    let mut xyz = [0.0f64; 3];
+    let mut n = 0;
+    for t in line[1..].split(|&c| is_blank(c)) {
+        if t.is_empty() {
+            continue;
+        }
+        if n == 3 {
+            return false;
+        }
+        // Text and value in one pass; other spellings by the reader's.
+        match numtext::canonical_decimal(t) {
+            Some((c, x)) => (xyz[n], texts[n]) = (x, c),
+            None => match mog::read::parse_common_number(t) {
+                Some(x) => (xyz[n], all_text) = (x, false),
+                None => return false,
+            },
+        }
+        n += 1;
+    }
+    if n != 3 {
+        return false;
+    }
+    positions.push(xyz);
+    if all_text {
+        text.push_canonical(texts);
+    } else {
+        text.push_none();
+    }
+    true
+}
+
+/// The vertex lines at the start of `block` that the line-by-line path's
+/// fast readers take ([`text_vertex_line`], else [`plain_vertex_line`]),
+/// up to the first other line: the bytes and the lines read.
+fn vertex_lines(
+    block: &[u8],
+    positions: &mut Vec<[f64; 3]>,
+    text: &mut VertexText,
+) -> (usize, u32) {
+    let (mut at, mut lines) = (0, 0);
+    loop {
+        let rest = &block[at..];
+        let n = match text_vertex_line(rest, positions, text) {
+            Some(n) => n,
+            None => match memchr::memchr(b'\n', rest) {
+                Some(nl) if plain_vertex_line(trim_eol(&rest[..=nl]), positions, text) => nl + 1,
+                _ => return (at, lines),
+            },
+        };
+        at += n;
+        lines += 1;
+    }
 }
 
 fn trim_eol(b: &[u8]) -> &[u8] {
@@ -412,6 +584,9 @@ impl State<'_> {
                     }
                 }
                 self.positions.push([x, y, z]);
+                let tok = |(s, e): (usize, usize)| &line[s..e];
+                self.position_text
+                    .push_tokens([tok(toks[1]), tok(toks[2]), tok(toks[3])]);
             }
             b"vt" => {
                 if !(1..=3).contains(&nrest) {
@@ -611,44 +786,56 @@ impl State<'_> {
     }
 
     /// The common face, `f` and three or more positive position indices in
-    /// range, added to the chunk without the general tokenizer; false (and
-    /// nothing done) for any other line, which the general path reads.
-    fn plain_face(&mut self, line: &[u8], lno: u32) -> Result<bool, Error> {
-        let Some(rest) = line.strip_prefix(b"f") else {
-            return Ok(false);
+    /// range, added to the chunk without the general tokenizer: `text` is
+    /// the line, or (`in_buffer`) the input's buffer from the line's start,
+    /// read to its first newline. Returns the bytes read (the newline's too); `None`
+    /// (and nothing done) for any other line, or one that does not end in
+    /// the buffer, which the general path reads.
+    fn plain_face(
+        &mut self,
+        text: &[u8],
+        lno: u32,
+        in_buffer: bool,
+    ) -> Result<Option<usize>, Error> {
+        let Some(rest) = text.strip_prefix(b"f") else {
+            return Ok(None);
         };
-        if !rest.first().is_some_and(|&c| is_blank(c)) {
-            return Ok(false);
+        if !rest.first().is_some_and(|&c| is_blank(c) && c != b'\n') {
+            return Ok(None);
         }
         let count = self.positions.len() as u64;
         let mut refs = [0u32; 8];
         let mut n = 0usize;
         let mut i = 0usize;
-        while i < rest.len() {
-            if is_blank(rest[i]) {
+        // The end of the line: its newline, or the end of a line given
+        // without one (the general path's); the end of a buffer is neither.
+        let end = loop {
+            let Some(&c) = rest.get(i) else {
+                if in_buffer {
+                    return Ok(None);
+                }
+                break i;
+            };
+            if c == b'\n' {
+                break i + 1;
+            }
+            if is_blank(c) {
                 i += 1;
                 continue;
             }
-            let s = i;
-            let mut v: u64 = 0;
-            while i < rest.len() && rest[i].is_ascii_digit() {
-                // Past 9 digits the index is refused below: stop adding.
-                if i - s < 10 {
-                    v = v * 10 + u64::from(rest[i] - b'0');
-                }
-                i += 1;
-            }
+            let (v, len) = numtext::leading_digits(&rest[i..]);
+            i += len;
             // Not a plain index (a '/', a sign, a '#', too long, out of
             // range, too many corners): the general path says what it is.
-            let plain = i - s <= 9 && i > s && (i == rest.len() || is_blank(rest[i]));
+            let plain = len <= 9 && len > 0 && rest.get(i).is_none_or(|&c| is_blank(c));
             if !plain || v == 0 || v > count || n == refs.len() {
-                return Ok(false);
+                return Ok(None);
             }
             refs[n] = (v - 1) as u32;
             n += 1;
-        }
+        };
         if n < 3 {
-            return Ok(false);
+            return Ok(None);
         }
         for &v in &refs[..n] {
             self.position_corner(v);
@@ -658,7 +845,54 @@ impl State<'_> {
         if self.chunk.arities.len() >= CHUNK_FACES {
             self.flush()?;
         }
-        Ok(true)
+        Ok(Some(1 + end))
+    }
+
+    /// The commonest vertex line ([`text_vertex_line`]) at the start of the
+    /// input's buffer; the bytes read, or `None` (nothing done).
+    fn text_vertex(&mut self, buf: &[u8]) -> Option<usize> {
+        text_vertex_line(buf, &mut self.positions, &mut self.position_text)
+    }
+
+    /// A run of vertex lines at the start of `buf` (the input's buffer,
+    /// several megabytes), its two halves in two threads: the vertices of
+    /// an OBJ come before its faces, and while obj2mog reads them the next
+    /// stage of a pipe has nothing to do. Reads the lines the line-by-line
+    /// path's fast readers take, up to the first other one (which that path
+    /// then reads and judges); returns the bytes and lines read, none when
+    /// the first half stopped early (the second half's work is dropped,
+    /// and no other block is tried within this buffer).
+    fn vertex_block(&mut self, buf: &[u8]) -> (usize, u32) {
+        // At most a buffer's worth (an input held in memory is one slice).
+        let buf = &buf[..buf.len().min(READ_BYTES)];
+        let whole = memchr::memrchr(b'\n', buf).map_or(0, |i| i + 1);
+        // Halves at a line's end.
+        let mid = match memchr::memchr(b'\n', &buf[whole / 2..whole]) {
+            Some(i) => whole / 2 + i + 1,
+            None => return (0, 0),
+        };
+        let (first, second) = buf[..whole].split_at(mid);
+        let (mut pos, mut text) = (Vec::new(), VertexText::new());
+        let before = self.positions.len();
+        let ((used_a, lines_a), (used_b, lines_b)) = std::thread::scope(|sc| {
+            let other = sc.spawn(|| vertex_lines(second, &mut pos, &mut text));
+            let a = vertex_lines(first, &mut self.positions, &mut self.position_text);
+            (a, other.join().unwrap_or((0, 0)))
+        });
+        if used_a < first.len() {
+            // Keep the first half's vertices only: read again line by line.
+            self.positions.truncate(before);
+            self.position_text.truncate(before);
+            return (0, 0);
+        }
+        self.positions.extend_from_slice(&pos);
+        self.position_text.append(&text);
+        (used_a + used_b, lines_a + lines_b)
+    }
+
+    /// [`plain_vertex_line`] into the vertex list.
+    fn plain_vertex(&mut self, line: &[u8]) -> bool {
+        plain_vertex_line(line, &mut self.positions, &mut self.position_text)
     }
 
     /// A corner with a position only: its local index, found by the stamp
@@ -806,25 +1040,24 @@ impl State<'_> {
             }),
         };
         let (l0, c0) = ch.lines[0];
-        self.emit(Loc::new(self.file.clone(), l0, c0), Record::Vertices(vt))?;
-        // One face record, refilled for every face: no allocation per face.
-        let mut slot = Located {
-            loc: Loc::new(self.file.clone(), 0, 0),
-            record: Record::Face(Face {
-                indices: Vec::with_capacity(8),
-            }),
+        let table = Located {
+            loc: Loc::new(self.file.clone(), l0, c0),
+            record: Record::Vertices(vt),
         };
-        let mut at = 0usize;
-        for (k, &n) in ch.arities.iter().enumerate() {
-            (slot.loc.line, slot.loc.col) = ch.lines[k];
-            if let Record::Face(f) = &mut slot.record {
-                f.indices.clear();
-                f.indices
-                    .extend_from_slice(&ch.indices[at..at + n as usize]);
+        if all_n || all_t {
+            self.sink.record(table).map_err(Error::Sink)?;
+        } else {
+            self.chunk_text.clear();
+            for c in &ch.corners {
+                self.chunk_text.push_from(&self.position_text, c.0 as usize);
             }
-            at += n as usize;
-            self.sink.record_ref(&slot).map_err(Error::Sink)?;
+            self.sink
+                .vertices_text(&table, &self.chunk_text)
+                .map_err(Error::Sink)?;
         }
+        self.sink
+            .faces(&self.file, &ch.indices, &ch.arities, &ch.lines)
+            .map_err(Error::Sink)?;
         // Reuse the buffers: the next chunk allocates nothing new.
         let mut next = ch;
         next.corners.clear();

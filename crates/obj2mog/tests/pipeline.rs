@@ -253,3 +253,90 @@ proptest! {
         prop_assert_eq!(got.unwrap(), want);
     }
 }
+
+/// An OBJ of random spellings: every coordinate form testkit's meshgen
+/// makes, faces of three or more corners (some with normals, whose tables
+/// take the record path), groups and materials.
+fn random_obj() -> impl Strategy<Value = String> {
+    let group = (
+        prop::collection::vec(
+            (
+                testkit::meshgen::coordinate(),
+                testkit::meshgen::coordinate(),
+                testkit::meshgen::coordinate(),
+            ),
+            3..10,
+        ),
+        prop::collection::vec(prop::collection::vec(0usize..100, 3..5), 1..12),
+        any::<bool>(),
+        0u8..3,
+    );
+    prop::collection::vec(group, 1..4).prop_map(|groups| {
+        let mut t = String::new();
+        let mut base = 0;
+        for (k, (verts, faces, normals, extra)) in groups.into_iter().enumerate() {
+            match extra {
+                0 => t.push_str(&format!("g part{k}\n")),
+                1 => t.push_str(&format!("usemtl m{k}\n")),
+                _ => {}
+            }
+            for (x, y, z) in &verts {
+                t.push_str(&format!("v {x} {y} {z}\n"));
+            }
+            if normals {
+                t.push_str("vn 0 0 1\n");
+            }
+            for f in faces {
+                let c: Vec<String> = f
+                    .iter()
+                    .map(|i| {
+                        let v = base + i % verts.len() + 1;
+                        if normals {
+                            format!("{v}//1")
+                        } else {
+                            v.to_string()
+                        }
+                    })
+                    .collect();
+                t.push_str(&format!("f {}\n", c.join(" ")));
+            }
+            base += verts.len();
+        }
+        t
+    })
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The program streams vertex tables as copied text and faces in runs
+    /// (`Writer::write_vertices_text`, `write_faces`); its output is the
+    /// library's records written one by one, to the byte.
+    #[test]
+    fn the_streaming_program_writes_what_the_records_say(obj in random_obj()) {
+        use std::io::Write as _;
+        let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_obj2mog"))
+            .stdin(std::process::Stdio::piped())
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        child.stdin.take().unwrap().write_all(obj.as_bytes()).unwrap();
+        let out = child.wait_with_output().unwrap();
+        let conv = convert_text(obj.as_bytes(), "-", &Options::default());
+        match conv {
+            Ok(conv) => {
+                prop_assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+                let mut w = mog::write::Writer::new(Vec::new(), "# obj2mog -").unwrap();
+                conv.for_each_record(|r| w.write(r)).unwrap();
+                w.finish().unwrap();
+                let want = String::from_utf8(w.into_inner()).unwrap();
+                let got = String::from_utf8(out.stdout).unwrap();
+                // After the provenance line, which names the command.
+                let body = |s: &str| s.splitn(3, '\n').nth(2).unwrap_or("").to_string();
+                prop_assert_eq!(body(&got), body(&want));
+            }
+            Err(_) => prop_assert_eq!(out.status.code(), Some(1)),
+        }
+    }
+}

@@ -175,6 +175,100 @@ fn a_large_group_streams_in_chunks_with_the_same_faces() {
     );
 }
 
+/// Vertex lines are read in blocks of megabytes, two halves at once: the
+/// values and the line numbers after them are those of reading line by
+/// line, whatever the spellings, and a block stops at the first other
+/// statement.
+#[test]
+fn vertex_blocks_read_every_value_and_keep_the_line_count() {
+    let spell = |i: usize| -> String {
+        let x = i as f64 * 0.001 - 7.0;
+        match i % 7 {
+            0 => format!("{x:.6}"),
+            1 => format!("{:e}", (i % 1000) as f64 * 0.25),
+            2 => format!("{:.6}", -0.0000001 * i as f64), // "-0.000000" mostly
+            3 => format!("{:?}", i as f64 * 0.5),
+            // A spelling only the general reader takes, once: the block
+            // stops there, and the rest is read line by line.
+            4 if i == 250_001 => format!("+{}", i),
+            4 => format!("{x:.2}"),
+            5 => format!("{x:.3}\t"),
+            _ => format!("{x:.9}"),
+        }
+    };
+    // 300,000 vertices, over 9 MB: blocks of 4 MiB and their halves.
+    let n = 300_000;
+    let mut text = String::new();
+    let mut want = Vec::with_capacity(n);
+    for i in 0..n {
+        let (a, b, c) = (spell(i), spell(i + 1), spell(i + 2));
+        let p = [a.trim(), b.trim(), c.trim()].map(|t| t.parse::<f64>().unwrap());
+        want.push(glam::DVec3::from_array(p));
+        text.push_str(&format!("v {a} {b}  {c}\n"));
+        if i == n / 2 {
+            // Another statement in the run: a block stops and resumes.
+            text.push_str("vn 0 0 1\n");
+        }
+    }
+    text.push_str(&format!("f 1 2 {n}\nf 1 2 0\n"));
+    let mut recs: Vec<Located> = Vec::new();
+    let e = import(
+        text.as_bytes(),
+        "blocks.obj",
+        &Options::default(),
+        &mut recs,
+    )
+    .unwrap_err();
+    // n vertex lines, the normal, the good face: the bad face is line n + 3.
+    assert!(
+        e.to_string().starts_with(&format!("blocks.obj:{}:", n + 3)),
+        "{e}"
+    );
+    let text = text.replace("f 1 2 0\n", "");
+    let mut recs: Vec<Located> = Vec::new();
+    import(
+        text.as_bytes(),
+        "blocks.obj",
+        &Options::default(),
+        &mut recs,
+    )
+    .unwrap();
+    let table = recs
+        .iter()
+        .find_map(|l| match &l.record {
+            Record::Vertices(v) => Some(v.positions.clone()),
+            _ => None,
+        })
+        .unwrap();
+    assert_eq!(table, [want[0], want[1], want[n - 1]]);
+    // Every value, through a face each.
+    let mut text2 = text.clone();
+    for i in (0..n - 2).step_by(997) {
+        text2.push_str(&format!("f {} {} {}\n", i + 1, i + 2, i + 3));
+    }
+    let mut recs: Vec<Located> = Vec::new();
+    import(
+        text2.as_bytes(),
+        "blocks.obj",
+        &Options::default(),
+        &mut recs,
+    )
+    .unwrap();
+    let mut ctx = mog::context::Context::new();
+    let mut got = Vec::new();
+    for l in &recs {
+        ctx.update(&l.record);
+        if let Record::Face(f) = &l.record {
+            got.push(ctx.face_positions(f).unwrap());
+        }
+    }
+    let mut expect = vec![vec![want[0], want[1], want[n - 1]]];
+    for i in (0..n - 2).step_by(997) {
+        expect.push(want[i..i + 3].to_vec());
+    }
+    assert_eq!(got, expect);
+}
+
 #[test]
 fn every_regression_file_gives_records_or_a_located_error() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/regress");
