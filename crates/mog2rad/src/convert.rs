@@ -13,6 +13,7 @@
 use crate::materials::{MaterialError, Materials, Opacity};
 use crate::torus::{self, Segmentation};
 use glam::{DMat3, DMat4, DVec3};
+use mog::text::VertexText;
 use mog::{Face, Instance, Loc, Located, Polygon, Record, Units, UpAxis};
 use radscene::write::{PrimitiveSink, Writer};
 use radscene::Primitive;
@@ -347,8 +348,8 @@ fn push_number(s: &mut String, mut n: usize) {
             break;
         }
     }
-    // ASCII digits as chars: no UTF-8 check (a call) per identifier.
-    s.extend(tmp[i..].iter().map(|&c| char::from(c)));
+    // One append of the digits (their UTF-8 check is a few bytes long).
+    s.push_str(std::str::from_utf8(&tmp[i..]).unwrap_or_default());
 }
 
 fn xyz(p: DVec3) -> [f64; 3] {
@@ -423,7 +424,15 @@ struct Scope {
     object: Arc<str>,
     /// `object` made safe for identifiers ([`safe_name`]).
     safe: Arc<str>,
-    vertices: Option<Arc<Vec<DVec3>>>,
+    vertices: Option<Arc<Table>>,
+}
+
+/// A vertex table: its positions (input coordinates) and, when the input
+/// came with it, their text (see [`mog::text`]).
+#[derive(Debug)]
+struct Table {
+    positions: Vec<DVec3>,
+    text: Option<VertexText>,
 }
 
 /// A definition file written: how `!xform` lines name it, whether its
@@ -466,6 +475,10 @@ struct State<'a> {
     f_scale: f64,
     f_identity: bool,
     next_id: usize,
+    /// `face` records converted (the report's `faces` at the end).
+    faces: usize,
+    /// The text of the `vertices` record being converted, from the reader.
+    pending_text: Option<VertexText>,
     report: Report,
     /// The top-level scope (lent out while a record is handled).
     scope: Option<Scope>,
@@ -486,6 +499,8 @@ struct State<'a> {
     /// A face's points as the sink takes them.
     xyz: Vec<[f64; 3]>,
     idbuf: String,
+    /// The object name `idbuf` starts with.
+    id_safe: Option<Arc<str>>,
     scratch: Scratch,
 }
 
@@ -591,6 +606,8 @@ impl<'a> Converter<'a> {
             f_scale: 1.0,
             f_identity: true,
             next_id: 0,
+            faces: 0,
+            pending_text: None,
             report: Report {
                 scale: 1.0,
                 ..Report::default()
@@ -606,6 +623,7 @@ impl<'a> Converter<'a> {
             pts: Vec::new(),
             xyz: Vec::new(),
             idbuf: String::new(),
+            id_safe: None,
             scratch: Scratch {
                 prim: Primitive {
                     modifier: String::new(),
@@ -726,6 +744,58 @@ impl<'a> Converter<'a> {
         Ok(())
     }
 
+    /// [`Converter::record`] for a run of faces read by
+    /// [`mog::read::Reader::next_faces`] from `file`: face k has
+    /// `arities[k]` of `indices`, one after another, and was read at line
+    /// `first + k`. The same primitives and report as a record each, with
+    /// the work per record done once per run.
+    pub fn faces(
+        &mut self,
+        file: &Arc<str>,
+        first: u32,
+        indices: &[u32],
+        arities: &[u32],
+    ) -> Result<(), Error> {
+        if self.st.capturing.is_some() {
+            let mut at = 0;
+            for (k, &n) in arities.iter().enumerate() {
+                let rec = Located {
+                    loc: Loc::new(file.clone(), first.saturating_add(k as u32), 1),
+                    record: Record::Face(Face {
+                        indices: indices[at..at + n as usize].to_vec(),
+                    }),
+                };
+                at += n as usize;
+                self.record(&rec)?;
+            }
+            return Ok(());
+        }
+        if arities.is_empty() {
+            return Ok(());
+        }
+        self.header()?;
+        let st = &mut self.st;
+        let scope = st.scope.take().expect("scope is back after every record");
+        let r = st.face_run(&scope, file, first, indices, arities, &mut self.out);
+        st.scope = Some(scope);
+        self.seen_other = true;
+        r
+    }
+
+    /// [`Converter::record`] for a `vertices` record read with the text of
+    /// its positions ([`mog::read::Reader::take_vertex_text`]): the faces
+    /// of the table copy it where the output's frame is the input's.
+    pub fn record_with_text(
+        &mut self,
+        rec: &Located,
+        text: Option<VertexText>,
+    ) -> Result<(), Error> {
+        self.st.pending_text = text;
+        let r = self.record(rec);
+        self.st.pending_text = None;
+        r
+    }
+
     /// Ends the run: checks the material table, writes the trailer (the
     /// counts) and returns the report.
     pub fn finish(mut self) -> Result<Report, Error> {
@@ -747,7 +817,7 @@ impl<'a> State<'a> {
         code: &str,
         object: Arc<str>,
         safe: Arc<str>,
-        vertices: Option<Arc<Vec<DVec3>>>,
+        vertices: Option<Arc<Table>>,
     ) -> Scope {
         let opaque = match &self.opts.materials {
             Some(m) => !matches!(m.opacity(code), Ok(Opacity::NonOpaque(_))),
@@ -782,7 +852,8 @@ impl<'a> State<'a> {
     #[inline]
     fn map(&mut self, p: DVec3) -> DVec3 {
         let q = if self.f_identity { p } else { self.f * p };
-        let m = q.abs().max_element();
+        let big = |x: f64, y: f64| if x > y { x } else { y };
+        let m = big(q.x.abs(), big(q.y.abs(), q.z.abs()));
         if m > self.report.max_coord {
             self.report.max_coord = m;
         }
@@ -814,8 +885,26 @@ impl<'a> State<'a> {
     }
 
     /// Builds `SAFE.N` into `idbuf`, N the next running number.
-    fn new_id(&mut self, safe: &str) {
+    fn new_id(&mut self, safe: &Arc<str>) {
         self.next_id += 1;
+        // Nearly every primitive follows one of the same object: its
+        // number is the last one's plus one, counted up in place.
+        if self.id_safe.as_ref().is_some_and(|s| Arc::ptr_eq(s, safe)) {
+            let mut nines = 0;
+            while self.idbuf.ends_with('9') {
+                self.idbuf.pop();
+                nines += 1;
+            }
+            match self.idbuf.pop() {
+                Some(c @ '0'..='8') => self.idbuf.push(char::from(c as u8 + 1)),
+                // All nines: one more digit.
+                _ => self.idbuf.push_str(".1"),
+            }
+            self.idbuf.extend(std::iter::repeat_n('0', nines));
+            debug_assert_eq!(self.idbuf, format!("{safe}.{}", self.next_id));
+            return;
+        }
+        self.id_safe = Some(safe.clone());
         self.idbuf.clear();
         self.idbuf.push_str(safe);
         self.idbuf.push('.');
@@ -880,7 +969,19 @@ impl<'a> State<'a> {
                 scope.safe = Arc::from(safe_name(o));
             }
             Record::MatInfo(_) | Record::Comment(_) => {}
-            Record::Vertices(v) => scope.vertices = Some(Arc::new(v.positions.clone())),
+            Record::Vertices(v) => {
+                // The input's text is the output's only in the input's
+                // frame, and only at the top level (a definition's tables
+                // come back moved by their instances).
+                let text = self
+                    .pending_text
+                    .take()
+                    .filter(|t| m.is_none() && t.len() == v.positions.len());
+                scope.vertices = Some(Arc::new(Table {
+                    positions: v.positions.clone(),
+                    text,
+                }));
+            }
             Record::Instance(inst) => {
                 *self.report.records.entry("instances").or_insert(0) += 1;
                 self.instance(scope, loc, inst, m, out)?;
@@ -901,11 +1002,14 @@ impl<'a> State<'a> {
                 ))
             }
             surface => {
-                let kind = match surface {
-                    Record::Face(_) => "faces",
-                    s => s.kind().map(|k| k.name()).unwrap_or("records"),
-                };
-                *self.report.records.entry(kind).or_insert(0) += 1;
+                match surface {
+                    // Counted apart: a mesh has millions (a map lookup each).
+                    Record::Face(_) => self.faces += 1,
+                    s => {
+                        let kind = s.kind().map(|k| k.name()).unwrap_or("records");
+                        *self.report.records.entry(kind).or_insert(0) += 1;
+                    }
+                }
                 match (m, surface) {
                     (Some(m), Record::Face(face)) => {
                         // A face moves with its vertex table: as a polygon.
@@ -954,43 +1058,7 @@ impl<'a> State<'a> {
                 self.polygon(scope, loc, outer, holes, out)?;
             }
             Record::Face(face) => {
-                let verts = scope
-                    .vertices
-                    .as_ref()
-                    .ok_or_else(|| at(loc, "'face' without a 'vertices' table before it"))?;
-                let mut pts = std::mem::take(&mut self.pts);
-                pts.clear();
-                for &i in &face.indices {
-                    let v = *verts.get(i as usize).ok_or_else(|| {
-                        at(
-                            loc,
-                            format_args!(
-                                "face index '{i}' out of range; the vertex table has {} vertices",
-                                verts.len()
-                            ),
-                        )
-                    })?;
-                    let q = self.map(v);
-                    pts.push(q);
-                }
-                if self.clean_face(&pts) {
-                    self.note_use(scope);
-                    self.new_id(&scope.safe);
-                    // The sink's polygon: no primitive built for a face.
-                    self.xyz.clear();
-                    self.xyz.extend(pts.iter().map(|p| p.to_array()));
-                    let rl = &mut self.scratch.prim.loc;
-                    if !Arc::ptr_eq(&rl.file, &loc.file) {
-                        rl.file = loc.file.clone();
-                    }
-                    rl.line = loc.line;
-                    rl.col = loc.col;
-                    out.counts.polygon += 1;
-                    out.sink.polygon(md, &self.idbuf, &self.xyz, rl)?;
-                    self.pts = pts;
-                } else {
-                    self.polygon(scope, loc, pts, Vec::new(), out)?;
-                }
+                self.face(scope, scope.vertices.as_deref(), loc, &face.indices, out)?
             }
             Record::Sphere(s) => {
                 let r = s.radius * k;
@@ -1189,15 +1257,156 @@ impl<'a> State<'a> {
         )
     }
 
+    /// A face of `verts` (the scope's table, lent separately so a run of
+    /// faces borrows it once): a polygon primitive, its points' text
+    /// copied when the table has it and the frame is the input's.
+    fn face(
+        &mut self,
+        scope: &Scope,
+        verts: Option<&Table>,
+        loc: &Loc,
+        indices: &[u32],
+        out: &mut Out<'_>,
+    ) -> Result<(), Error> {
+        let verts = verts.ok_or_else(|| at(loc, "'face' without a 'vertices' table before it"))?;
+        if let ([i, j, k], Some(text)) = (indices, &verts.text) {
+            if self.text_triangle(scope, verts, text, [*i, *j, *k], loc, out)? {
+                return Ok(());
+            }
+        }
+        let mut pts = std::mem::take(&mut self.pts);
+        pts.clear();
+        for &i in indices {
+            let v = *verts.positions.get(i as usize).ok_or_else(|| {
+                at(
+                    loc,
+                    format_args!(
+                        "face index '{i}' out of range; the vertex table has {} vertices",
+                        verts.positions.len()
+                    ),
+                )
+            })?;
+            let q = self.map(v);
+            pts.push(q);
+        }
+        if !self.clean_face(&pts) {
+            return self.polygon(scope, loc, pts, Vec::new(), out);
+        }
+        self.begin_face(scope, loc, out);
+        // The sink's polygon: no primitive built for a face.
+        self.xyz.clear();
+        self.xyz.extend(pts.iter().map(|p| p.to_array()));
+        let rl = &self.scratch.prim.loc;
+        let md: &str = &scope.modifier;
+        match verts.text.as_ref().filter(|_| self.f_identity) {
+            Some(t) if indices.len() <= 8 => {
+                let mut text = [None; 8];
+                for (k, &i) in indices.iter().enumerate() {
+                    text[k] = t.window(i as usize);
+                }
+                let n = indices.len();
+                out.sink
+                    .polygon_text(md, &self.idbuf, &self.xyz, &text[..n], rl)?;
+            }
+            _ => out.sink.polygon(md, &self.idbuf, &self.xyz, rl)?,
+        }
+        self.pts = pts;
+        Ok(())
+    }
+
+    /// What every face written as a polygon does first: its material
+    /// noted, its identifier in `idbuf`, its location in the scratch
+    /// primitive's, counted.
+    fn begin_face(&mut self, scope: &Scope, loc: &Loc, out: &mut Out<'_>) {
+        self.note_use(scope);
+        self.new_id(&scope.safe);
+        let rl = &mut self.scratch.prim.loc;
+        if !Arc::ptr_eq(&rl.file, &loc.file) {
+            rl.file = loc.file.clone();
+        }
+        rl.line = loc.line;
+        rl.col = loc.col;
+        out.counts.polygon += 1;
+    }
+
+    /// The common face of a large mesh: a clean triangle of a table with
+    /// text, in the input's frame. Written straight from the table (no
+    /// point lists built); false, with nothing done, for any other, which
+    /// [`State::face`] handles in general.
+    fn text_triangle(
+        &mut self,
+        scope: &Scope,
+        verts: &Table,
+        text: &VertexText,
+        idx: [u32; 3],
+        loc: &Loc,
+        out: &mut Out<'_>,
+    ) -> Result<bool, Error> {
+        if !self.f_identity {
+            return Ok(false);
+        }
+        let p = &verts.positions;
+        let (Some(&a), Some(&b), Some(&c)) = (
+            p.get(idx[0] as usize),
+            p.get(idx[1] as usize),
+            p.get(idx[2] as usize),
+        ) else {
+            return Ok(false);
+        };
+        let (Some(ta), Some(tb), Some(tc)) = (
+            text.window(idx[0] as usize),
+            text.window(idx[1] as usize),
+            text.window(idx[2] as usize),
+        ) else {
+            return Ok(false);
+        };
+        if !clean_triangle(a, b, c) {
+            return Ok(false);
+        }
+        for q in [a, b, c] {
+            self.map(q);
+        }
+        self.begin_face(scope, loc, out);
+        out.sink.polygon_text(
+            &scope.modifier,
+            &self.idbuf,
+            &[a.to_array(), b.to_array(), c.to_array()],
+            &[Some(ta), Some(tb), Some(tc)],
+            &self.scratch.prim.loc,
+        )?;
+        Ok(true)
+    }
+
+    /// Faces read as a run ([`mog::read::Reader::next_faces`]) at the top
+    /// level: face k has `arities[k]` of `indices` and was read at line
+    /// `first + k`.
+    fn face_run(
+        &mut self,
+        scope: &Scope,
+        file: &Arc<str>,
+        first: u32,
+        indices: &[u32],
+        arities: &[u32],
+        out: &mut Out<'_>,
+    ) -> Result<(), Error> {
+        let verts = scope.vertices.clone();
+        let mut loc = Loc::new(file.clone(), first, 1);
+        let mut at = 0;
+        for &n in arities {
+            let face = &indices[at..at + n as usize];
+            at += n as usize;
+            self.faces += 1;
+            self.face(scope, verts.as_deref(), &loc, face, out)?;
+            loc.line = loc.line.saturating_add(1);
+        }
+        Ok(())
+    }
+
     /// True when a face needs none of [`State::polygon`]'s repairs: no
     /// repeated vertex, some area, planar as Radiance judges it.
     fn clean_face(&self, pts: &[DVec3]) -> bool {
         if let [a, b, c] = *pts {
-            // A triangle is planar, and one with a repeated vertex has a
-            // cross product of exactly zero: its area alone decides.
-            let area2 = (b - a).cross(c - a).length();
-            let ext = (a.max(b).max(c) - a.min(b).min(c)).max_element();
-            return area2 > 1e-14 * ext * ext;
+            return clean_triangle(a, b, c);
         }
         if pts.windows(2).any(|w| w[0] == w[1]) || pts.first() == pts.last() {
             return false;
@@ -1709,9 +1918,28 @@ impl<'a> State<'a> {
             );
             self.warn(None, "far-from-origin", msg)?;
         }
+        if self.faces > 0 {
+            *self.report.records.entry("faces").or_insert(0) += self.faces;
+        }
         self.report.prims = prims;
         Ok(self.report)
     }
+}
+
+/// [`State::clean_face`] of a triangle. A triangle is planar, and one with
+/// a repeated vertex has a cross product of exactly zero: its area alone
+/// decides.
+#[inline]
+fn clean_triangle(a: DVec3, b: DVec3, c: DVec3) -> bool {
+    let area2 = (b - a).cross(c - a).length();
+    // Plain comparisons, not f64::max's NaN rules: every point is finite
+    // (the reader and the frame see to it), and this runs for every face of
+    // a mesh.
+    let big = |x: f64, y: f64| if x > y { x } else { y };
+    let small = |x: f64, y: f64| if x < y { x } else { y };
+    let e = |x: f64, y: f64, z: f64| big(x, big(y, z)) - small(x, small(y, z));
+    let ext = big(e(a.x, b.x, c.x), big(e(a.y, b.y, c.y), e(a.z, b.z, c.z)));
+    area2 > 1e-14 * ext * ext
 }
 
 fn face_points(scope: &Scope, loc: &Loc, face: &Face) -> Result<Vec<DVec3>, Error> {
@@ -1722,12 +1950,12 @@ fn face_points(scope: &Scope, loc: &Loc, face: &Face) -> Result<Vec<DVec3>, Erro
     face.indices
         .iter()
         .map(|&i| {
-            verts.get(i as usize).copied().ok_or_else(|| {
+            verts.positions.get(i as usize).copied().ok_or_else(|| {
                 at(
                     loc,
                     format_args!(
                         "face index '{i}' out of range; the vertex table has {} vertices",
-                        verts.len()
+                        verts.positions.len()
                     ),
                 )
             })

@@ -81,6 +81,9 @@ where
     conv.finish()
 }
 
+/// Most faces read and converted as one run.
+const FACE_RUN: usize = 4096;
+
 /// The `mog2rad` program's work: MOG text in, Radiance text out.
 pub fn convert_text<R: BufRead, W: Write>(
     input: R,
@@ -99,9 +102,25 @@ pub fn convert_text<R: BufRead, W: Write>(
         loc: mog::Loc::new(std::sync::Arc::from(input_name), 0, 0),
         record: mog::Record::Face(mog::Face::default()),
     };
-    while let Some(r) = reader.next_into(&mut slot) {
+    reader.keep_vertex_text(true);
+    let file: std::sync::Arc<str> = std::sync::Arc::from(input_name);
+    let (mut indices, mut arities) = (Vec::new(), Vec::new());
+    loop {
+        // A mesh's faces in runs, the rest a record at a time.
+        let (first, n) = reader.next_faces(&mut indices, &mut arities, FACE_RUN);
+        if n > 0 {
+            conv.faces(&file, first, &indices, &arities)?;
+            continue;
+        }
+        let Some(r) = reader.next_into(&mut slot) else {
+            break;
+        };
         r?;
-        conv.record(&slot)?;
+        if let mog::Record::Vertices(_) = slot.record {
+            conv.record_with_text(&slot, reader.take_vertex_text())?;
+        } else {
+            conv.record(&slot)?;
+        }
     }
     let report = conv.finish()?;
     w.into_inner()?;

@@ -161,7 +161,9 @@ fn run(args: Args) -> Result<(), Failure> {
     // Large reads: fewer system calls, and fewer wake-ups of the writer at
     // a pipe's other end.
     let input = std::io::BufReader::with_capacity(READ_BYTES, input);
-    let mut out = Output::create(args.output.as_deref())?;
+    // The output's system calls in a thread of their own (a gigabyte for a
+    // large mesh): conversion goes on meanwhile.
+    let mut out = cliutil::Background::new(Output::create(args.output.as_deref())?)?;
     let mut warnings = Warnings::new("mog2rad", args.strict);
     // A refused warning (--strict) comes back as the run's error.
     let mut warn = |w: &mog2rad::Warning| warnings.warn(w.kind, &w.to_string()).map_err(|_| ());
@@ -170,7 +172,7 @@ fn run(args: Args) -> Result<(), Failure> {
     warnings.summarize();
     match result {
         Ok(report) => {
-            out.finish()?;
+            out.finish()?.finish()?;
             // The scene is whole; its data files follow, each atomically.
             let dir = match (&args.data_dir, &args.output) {
                 (Some(d), _) => d.clone(),
