@@ -414,7 +414,7 @@ pub fn import(
 }
 
 /// Bytes obj2mog's input buffer holds: vertex lines are read two halves
-/// of it at a time ([`State::vertex_block`]).
+/// of it at a time, two threads at once.
 pub const READ_BYTES: usize = 1 << 22;
 
 /// Smallest half worth a thread of its own.
