@@ -800,17 +800,7 @@ pub fn num(x: f64) -> String {
 /// hands them to the renderer without text. Reals are as printed (no `-0`),
 /// so memory and text give the same scene to the bit.
 pub fn primitives(sky: &Sky, scene: bool) -> Vec<radscene::Primitive> {
-    let prim = |modifier: &str, ptype: &str, ident: &str, sargs: &[&str], rargs: &[f64]| {
-        radscene::Primitive {
-            modifier: modifier.into(),
-            ptype: ptype.into(),
-            ident: ident.into(),
-            sargs: sargs.iter().map(|s| s.to_string()).collect(),
-            iargs: Vec::new(),
-            rargs: rargs.iter().map(|x| x + 0.0).collect(),
-            loc: radscene::Loc::generated(),
-        }
-    };
+    let prim = radscene::Primitive::generated;
     let mut v = Vec::new();
     if let Some(r) = sky.solar_radiance {
         let d = sky.sun_dir;

@@ -117,6 +117,28 @@ pub struct Primitive {
 }
 
 impl Primitive {
+    /// A primitive a program makes (no integer arguments, a generated
+    /// location), as Radiance's generators write one. Reals are as the
+    /// writer prints them (no `-0`), so a scene handed over in memory and
+    /// the same scene as text are the same to the bit.
+    pub fn generated(
+        modifier: &str,
+        ptype: &str,
+        ident: &str,
+        sargs: &[&str],
+        rargs: &[f64],
+    ) -> Primitive {
+        Primitive {
+            modifier: modifier.into(),
+            ptype: ptype.into(),
+            ident: ident.into(),
+            sargs: sargs.iter().map(|s| s.to_string()).collect(),
+            iargs: Vec::new(),
+            rargs: rargs.iter().map(|x| x + 0.0).collect(),
+            loc: Loc::generated(),
+        }
+    }
+
     /// True for `mod alias ident ref`.
     pub fn is_alias(&self) -> bool {
         self.ptype == ALIAS_KEY

@@ -27,7 +27,7 @@
 use glam::DVec3;
 use mog::{Located, Polygon, Record};
 use radscene::write::PrimitiveSink;
-use radscene::{Loc, Primitive};
+use radscene::Primitive;
 use std::fmt;
 
 /// What to compute.
@@ -132,33 +132,20 @@ pub fn room() -> Vec<Record> {
     ]
 }
 
-fn prim(modifier: &str, ptype: &str, ident: &str, sargs: &[&str], rargs: &[f64]) -> Primitive {
-    Primitive {
-        modifier: modifier.into(),
-        ptype: ptype.into(),
-        ident: ident.into(),
-        sargs: sargs.iter().map(|s| s.to_string()).collect(),
-        iargs: Vec::new(),
-        // Text has no -0: keep memory and text the same to the bit.
-        rargs: rargs.iter().map(|x| x + 0.0).collect(),
-        loc: Loc::generated(),
-    }
-}
-
 /// The materials of the room's codes (reflectances 0.2 / 0.6 / 0.8, glass
 /// of 88 % transmittance, as the thesis's test room).
 pub fn materials() -> Vec<Primitive> {
     vec![
-        prim("void", "plastic", "floor", &[], &[0.2, 0.2, 0.2, 0.0, 0.0]),
-        prim("void", "plastic", "wall", &[], &[0.6, 0.6, 0.6, 0.0, 0.0]),
-        prim(
+        Primitive::generated("void", "plastic", "floor", &[], &[0.2, 0.2, 0.2, 0.0, 0.0]),
+        Primitive::generated("void", "plastic", "wall", &[], &[0.6, 0.6, 0.6, 0.0, 0.0]),
+        Primitive::generated(
             "void",
             "plastic",
             "ceiling",
             &[],
             &[0.8, 0.8, 0.8, 0.0, 0.0],
         ),
-        prim("void", "glass", "glass", &[], &[0.96, 0.96, 0.96]),
+        Primitive::generated("void", "glass", "glass", &[], &[0.96, 0.96, 0.96]),
     ]
 }
 
