@@ -103,23 +103,7 @@ fn write_fixture(dir: &Path, l: &Library, name: &str, placed: &str) {
 }
 
 fn rtrace_lux(rad: &testkit::Radiance, dir: &Path, rays: &str) -> Vec<f64> {
-    let oct = rad
-        .cmd("oconv")
-        .current_dir(dir)
-        .arg("scene.rad")
-        .output()
-        .unwrap();
-    assert!(
-        oct.status.success(),
-        "oconv: {}",
-        String::from_utf8_lossy(&oct.stderr)
-    );
-    assert!(
-        oct.stderr.is_empty(),
-        "oconv said: {}",
-        String::from_utf8_lossy(&oct.stderr)
-    );
-    std::fs::write(dir.join("scene.oct"), &oct.stdout).unwrap();
+    rad.octree(dir, &["scene.rad"], "scene");
     let out = testkit::run_with_stdin(
         rad.cmd("rtrace").current_dir(dir).args([
             "-h",

@@ -7,14 +7,7 @@ use radpict::{render, Sampling};
 /// A closed 4 x 4 x 3 m box, every wall diffuse with reflectance 0.5, no
 /// light: with the ambient value 1 after three bounces every wall's
 /// radiance is 0.5^4 = 0.0625 wherever it is seen.
-const BOX: &str = "void plastic wall 0 0 5 .5 .5 .5 0 0
-wall polygon floor 0 0 12 0 0 0 0 4 0 4 4 0 4 0 0
-wall polygon ceil 0 0 12 0 0 3 4 0 3 4 4 3 0 4 3
-wall polygon w1 0 0 12 0 0 0 4 0 0 4 0 3 0 0 3
-wall polygon w2 0 0 12 0 4 0 0 4 3 4 4 3 4 4 0
-wall polygon w3 0 0 12 0 0 0 0 0 3 0 4 3 0 4 0
-wall polygon w4 0 0 12 4 0 0 4 4 0 4 4 3 4 0 3
-";
+const BOX: &str = testkit::CLOSED_BOX;
 
 const VIEW: &str = "-vtv -vp 2 0.3 1.5 -vd 0 1 -0.3 -vu 0 0 1 -vh 80 -vv 60";
 const EXACT: f64 = 0.0625;

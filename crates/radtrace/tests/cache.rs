@@ -6,14 +6,7 @@ use radtrace::trace::Options;
 use std::path::Path;
 
 /// A closed 4 x 4 x 3 m box, every wall diffuse with reflectance 0.5.
-const BOX: &str = "void plastic wall 0 0 5 .5 .5 .5 0 0
-wall polygon floor 0 0 12 0 0 0 0 4 0 4 4 0 4 0 0
-wall polygon ceil 0 0 12 0 0 3 4 0 3 4 4 3 0 4 3
-wall polygon w1 0 0 12 0 0 0 4 0 0 4 0 3 0 0 3
-wall polygon w2 0 0 12 0 4 0 0 4 3 4 4 3 4 4 0
-wall polygon w3 0 0 12 0 0 0 0 0 3 0 4 3 0 4 0
-wall polygon w4 0 0 12 4 0 0 4 4 0 4 4 3 4 0 3
-";
+const BOX: &str = testkit::CLOSED_BOX;
 
 const POINTS: &str = "2 2 0.85 0 0 1\n1 1 0.85 0 0 1\n3.9 2 1 -1 0 0\n0.5 3 2.5 0 0 -1\n";
 

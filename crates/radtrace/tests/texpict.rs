@@ -175,18 +175,7 @@ fn texpict_in_radtrace_renders_as_its_texdata_in_rtrace() {
         );
     }
     std::fs::write(d.join("theirs.rad"), format!("{TEXDATA}{GEOMETRY}")).unwrap();
-    let oct = rad
-        .cmd("oconv")
-        .current_dir(d)
-        .arg("theirs.rad")
-        .output()
-        .unwrap();
-    assert!(
-        oct.status.success(),
-        "oconv: {}",
-        String::from_utf8_lossy(&oct.stderr)
-    );
-    std::fs::write(d.join("theirs.oct"), &oct.stdout).unwrap();
+    rad.octree(d, &["theirs.rad"], "theirs");
     let out = testkit::run_with_stdin(
         rad.cmd("rtrace")
             .current_dir(d)

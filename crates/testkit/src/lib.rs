@@ -41,6 +41,18 @@ pub use cases::{golden_cases, Golden, Outcome};
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 
+/// A closed 4 x 4 x 3 m box of Radiance polygons, every wall `plastic`
+/// of reflectance 0.5, no light: the renderers' cache tests' scene (every
+/// wall's radiance is known exactly for a given ambient value).
+pub const CLOSED_BOX: &str = "void plastic wall 0 0 5 .5 .5 .5 0 0
+wall polygon floor 0 0 12 0 0 0 0 4 0 4 4 0 4 0 0
+wall polygon ceil 0 0 12 0 0 3 4 0 3 4 4 3 0 4 3
+wall polygon w1 0 0 12 0 0 0 4 0 0 4 0 3 0 0 3
+wall polygon w2 0 0 12 0 4 0 0 4 3 4 4 3 4 4 0
+wall polygon w3 0 0 12 0 0 0 0 0 3 0 4 3 0 4 0
+wall polygon w4 0 0 12 4 0 0 4 4 0 4 4 3 4 0 3
+";
+
 /// Root of the workspace (the directory holding the top `Cargo.toml`).
 pub fn workspace_root() -> PathBuf {
     let here = Path::new(env!("CARGO_MANIFEST_DIR"));
